@@ -1,0 +1,180 @@
+//! Building and incrementally updating a field (Sec. V-A, "Offline processing vs. online update").
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+
+use super::{FactorScalar, Field, FieldProvenance, Lattice};
+use crate::Point3;
+use crate::error::{FifError, Result, ensure_finite};
+use crate::factor::{FactorKind, FactorScratch, positional_factor};
+use crate::predicate::LandmarkSelector;
+use crate::visibility::{VisibilityApprox, VisibilityModel};
+
+/// Options of a build.
+#[derive(Default)]
+pub struct BuildOptions<'a> {
+    /// Bearing noise sigma (default 1 when `None`).
+    pub sigma: Option<f64>,
+    /// Called now and then with `(points done, points total)`, from worker threads.
+    pub progress: Option<&'a (dyn Fn(usize, usize) + Sync)>,
+}
+
+fn check_landmarks(landmarks: &[Point3]) -> Result<()> {
+    if landmarks.is_empty() {
+        return Err(FifError::EmptyLandmarks);
+    }
+    for (i, p) in landmarks.iter().enumerate() {
+        for a in 0..3 {
+            ensure_finite(&format!("landmark {i} coordinate {a}"), p[a])?;
+        }
+    }
+    Ok(())
+}
+
+/// Computes `sign * factor` of every lattice point in parallel and adds it (or writes it, when
+/// `overwrite`) into `data`.
+fn accumulate<S: FactorScalar, P: LandmarkSelector + ?Sized>(
+    lattice: &Lattice,
+    model: &VisibilityModel,
+    kind: FactorKind,
+    sigma: f64,
+    landmarks: &[Point3],
+    selector: &P,
+    data: &mut [S],
+    sign: f64,
+    overwrite: bool,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) {
+    let stride = model.len() * kind.width();
+    let inv_sigma2 = 1.0 / (sigma * sigma);
+    let total = lattice.len();
+    let done = AtomicUsize::new(0);
+    let report_every = (total / 100).max(1);
+    data.par_chunks_mut(stride).enumerate().for_each_init(
+        || {
+            (
+                FactorScratch::new(model, landmarks.len()),
+                vec![0.0; stride],
+            )
+        },
+        |(scratch, buf), (k, out)| {
+            let t = lattice.point_flat(k);
+            positional_factor(
+                model, kind, &t, landmarks, selector, inv_sigma2, scratch, buf,
+            );
+            if overwrite {
+                for (o, v) in out.iter_mut().zip(buf.iter()) {
+                    *o = S::from_f64(*v);
+                }
+            } else {
+                for (o, v) in out.iter_mut().zip(buf.iter()) {
+                    *o = S::from_f64(o.to_f64() + sign * v);
+                }
+            }
+            let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(cb) = progress
+                && (d % report_every == 0 || d == total)
+            {
+                cb(d, total);
+            }
+        },
+    );
+}
+
+impl<S: FactorScalar> Field<S> {
+    /// Builds the field: at every lattice point, the positional factor of `kind` over the
+    /// landmarks that `selector` admits there (eqs. `general_info_pif`, `general_trace_pif`),
+    /// in parallel over lattice points, one GEMM per point.
+    pub fn build<P: LandmarkSelector + ?Sized>(
+        model: VisibilityModel,
+        kind: FactorKind,
+        lattice: Lattice,
+        landmarks: &[Point3],
+        selector: &P,
+        options: BuildOptions<'_>,
+    ) -> Result<Self> {
+        check_landmarks(landmarks)?;
+        let sigma = options.sigma.unwrap_or(1.0);
+        if !(sigma.is_finite() && sigma > 0.0) {
+            return Err(FifError::InvalidParameter {
+                what: "sigma".into(),
+                value: sigma.to_string(),
+                why: "must be finite and > 0".into(),
+            });
+        }
+        let stride = model.len() * kind.width();
+        let mut data = vec![S::default(); lattice.len() * stride];
+        accumulate(
+            &lattice,
+            &model,
+            kind,
+            sigma,
+            landmarks,
+            selector,
+            &mut data,
+            1.0,
+            true,
+            options.progress,
+        );
+        Ok(Self {
+            lattice,
+            model,
+            kind,
+            sigma,
+            provenance: FieldProvenance {
+                selector: selector.describe(),
+                net_landmarks: landmarks.len() as i64,
+            },
+            data,
+        })
+    }
+
+    /// Adds the contribution of new landmarks (the factor is a sum over landmarks,
+    /// eq. `general_info_pif`). `selector` indexes into `landmarks`.
+    pub fn add_landmarks<P: LandmarkSelector + ?Sized>(
+        &mut self,
+        landmarks: &[Point3],
+        selector: &P,
+    ) -> Result<()> {
+        check_landmarks(landmarks)?;
+        accumulate(
+            &self.lattice,
+            &self.model,
+            self.kind,
+            self.sigma,
+            landmarks,
+            selector,
+            &mut self.data,
+            1.0,
+            false,
+            None,
+        );
+        self.provenance.net_landmarks += landmarks.len() as i64;
+        Ok(())
+    }
+
+    /// Subtracts the contribution of landmarks that were part of the build. The same selector
+    /// decisions as at their addition must hold for the result to equal a rebuild.
+    pub fn remove_landmarks<P: LandmarkSelector + ?Sized>(
+        &mut self,
+        landmarks: &[Point3],
+        selector: &P,
+    ) -> Result<()> {
+        check_landmarks(landmarks)?;
+        accumulate(
+            &self.lattice,
+            &self.model,
+            self.kind,
+            self.sigma,
+            landmarks,
+            selector,
+            &mut self.data,
+            -1.0,
+            false,
+            None,
+        );
+        self.provenance.net_landmarks -= landmarks.len() as i64;
+        Ok(())
+    }
+}
