@@ -44,6 +44,7 @@
 pub mod camera;
 pub mod error;
 pub mod factor;
+pub mod fastexp;
 pub mod field;
 pub mod fim;
 pub mod io;
@@ -53,6 +54,7 @@ pub mod pointcloud;
 pub mod pose;
 pub mod potential;
 pub mod predicate;
+pub mod simd;
 pub mod spec;
 pub mod sym6;
 pub mod threshold;

@@ -73,7 +73,10 @@ impl<M: InformationMap + ?Sized> InformationMap for &M {
 /// Runs `f` on a zeroed scratch slice of length `n`, on the stack when small.
 #[inline(always)]
 pub(crate) fn with_buffers<R>(n: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
-    if n <= 256 {
+    if n <= 32 {
+        let mut buf = [0.0f64; 32];
+        f(&mut buf[..n])
+    } else if n <= 256 {
         let mut buf = [0.0f64; 256];
         f(&mut buf[..n])
     } else {

@@ -80,6 +80,14 @@ impl<P: LandmarkSelector> PointCloudMap<P> {
     }
 
     fn sums(&self, pose: &Pose) -> Sums {
+        crate::simd::dispatch(
+            #[inline(always)]
+            || self.sums_kernel(pose),
+        )
+    }
+
+    #[inline(always)]
+    fn sums_kernel(&self, pose: &Pose) -> Sums {
         let inv_s2 = 1.0 / (self.sigma * self.sigma);
         let mut s = Sums::default();
         self.for_each_visible(pose, |_, p, d| {

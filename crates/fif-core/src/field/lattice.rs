@@ -137,10 +137,56 @@ impl Lattice {
         self.check_inside(p)?;
         let mut i = [0usize; 3];
         for a in 0..3 {
-            let k = ((p[a] - self.min[a]) / self.res + 0.5).floor();
-            i[a] = (k.max(0.0) as usize).min(self.dims[a] - 1);
+            // After the bounds check the argument is > 0, so truncation is floor (and avoids a
+            // libm call on targets without SSE4.1); `as usize` saturates at 0.
+            let k = ((p[a] - self.min[a]) / self.res + 0.5) as usize;
+            i[a] = k.min(self.dims[a] - 1);
         }
         Ok(i)
+    }
+
+    /// Corner indices and weights of the trilinear cell (as [`Lattice::trilinear`], without the
+    /// weight derivatives; the value queries' fast path).
+    #[inline(always)]
+    pub fn trilinear_weights(&self, p: &Vector3) -> Result<([usize; 8], [f64; 8])> {
+        self.check_inside(p)?;
+        let mut c = [0usize; 3];
+        let mut step = [0usize; 3];
+        let mut f = [0.0f64; 3];
+        let strides = [1, self.dims[0], self.dims[0] * self.dims[1]];
+        for a in 0..3 {
+            let n = self.dims[a];
+            if n > 1 {
+                let x = (p[a] - self.min[a]) / self.res;
+                let k = (x as usize).min(n - 2);
+                c[a] = k;
+                step[a] = strides[a];
+                f[a] = x - k as f64;
+            }
+        }
+        let base = self.flat(c);
+        let (gx, gy, gz) = (1.0 - f[0], 1.0 - f[1], 1.0 - f[2]);
+        let index = [
+            base,
+            base + step[0],
+            base + step[1],
+            base + step[0] + step[1],
+            base + step[2],
+            base + step[0] + step[2],
+            base + step[1] + step[2],
+            base + step[0] + step[1] + step[2],
+        ];
+        let weight = [
+            gx * gy * gz,
+            f[0] * gy * gz,
+            gx * f[1] * gz,
+            f[0] * f[1] * gz,
+            gx * gy * f[2],
+            f[0] * gy * f[2],
+            gx * f[1] * f[2],
+            f[0] * f[1] * f[2],
+        ];
+        Ok((index, weight))
     }
 
     /// The trilinear cell: per axis `c = clamp(floor((p - min)/res), 0, n - 2)` and fraction
@@ -159,7 +205,8 @@ impl Lattice {
                 c1[a] = 0;
                 f[a] = 0.0;
             } else {
-                let k = (x.floor().max(0.0) as usize).min(n - 2);
+                // x >= -tolerance here: truncation is floor, or 0 for the tiny negative slack.
+                let k = (x as usize).min(n - 2);
                 c[a] = k;
                 c1[a] = k + 1;
                 f[a] = x - k as f64;

@@ -56,15 +56,15 @@ impl<S: FactorScalar> Field<S> {
     fn contract_info_trace(&self, idx: usize, r: &[f64], scale: f64) -> f64 {
         let stride = r.len() * SYM6_LEN;
         let c = &self.data[idx * stride..(idx + 1) * stride];
-        let mut acc = 0.0;
+        let mut acc = [0.0; 4];
         for (k, row) in c.chunks_exact(SYM6_LEN).enumerate() {
             let mut t = 0.0;
             for d in 0..6 {
                 t += row[SYM6_INDEX[d][d]].to_f64();
             }
-            acc += r[k] * t;
+            acc[k % 4] += r[k] * t;
         }
-        scale * acc
+        scale * ((acc[0] + acc[1]) + (acc[2] + acc[3]))
     }
 
     /// `scale * sum_k r_k C_k` over the trace factor of point `idx`.
@@ -72,7 +72,7 @@ impl<S: FactorScalar> Field<S> {
     fn contract_trace(&self, idx: usize, r: &[f64], scale: f64) -> f64 {
         let n = r.len();
         let c = &self.data[idx * n..(idx + 1) * n];
-        scale * c.iter().zip(r).map(|(a, b)| a.to_f64() * b).sum::<f64>()
+        scale * dot4(c, r)
     }
 
     fn trace_contraction(&self, idx: usize, r: &[f64], scale: f64) -> f64 {
@@ -81,6 +81,25 @@ impl<S: FactorScalar> Field<S> {
             FactorKind::Trace => self.contract_trace(idx, r, scale),
         }
     }
+}
+
+/// `sum_k c_k r_k` with four independent partial sums (a single running sum is bound by the
+/// add latency). Deterministic: the order is fixed.
+#[inline(always)]
+fn dot4<S: FactorScalar>(c: &[S], r: &[f64]) -> f64 {
+    let n = c.len().min(r.len());
+    let (c, r) = (&c[..n], &r[..n]);
+    let mut acc = [0.0; 4];
+    let chunks = n / 4;
+    for i in 0..chunks {
+        for l in 0..4 {
+            acc[l] += c[4 * i + l].to_f64() * r[4 * i + l];
+        }
+    }
+    for i in 4 * chunks..n {
+        acc[i % 4] += c[i].to_f64() * r[i];
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// Rotational derivatives `d v_r / d theta_j = z x (d v_r / d z)` under `R <- Exp(dtheta) R`.
@@ -105,10 +124,10 @@ impl<S: FactorScalar> FieldQuery<'_, S> {
                     f.contract_info(f.lattice.flat(i), r, 1.0, &mut acc);
                 }
                 QueryAt::Trilinear => {
-                    let cell = f.lattice.trilinear(&t)?;
+                    let (index, weight) = f.lattice.trilinear_weights(&t)?;
                     for c in 0..8 {
-                        if cell.weight[c] != 0.0 {
-                            f.contract_info(cell.index[c], r, cell.weight[c], &mut acc);
+                        if weight[c] != 0.0 {
+                            f.contract_info(index[c], r, weight[c], &mut acc);
                         }
                     }
                 }
@@ -198,11 +217,11 @@ impl<S: FactorScalar> InformationMap for FieldQuery<'_, S> {
                     Ok(f.trace_contraction(f.lattice.flat(i), r, 1.0))
                 }
                 QueryAt::Trilinear => {
-                    let cell = f.lattice.trilinear(&t)?;
+                    let (index, weight) = f.lattice.trilinear_weights(&t)?;
                     let mut acc = 0.0;
                     for c in 0..8 {
-                        if cell.weight[c] != 0.0 {
-                            acc += f.trace_contraction(cell.index[c], r, cell.weight[c]);
+                        if weight[c] != 0.0 {
+                            acc += f.trace_contraction(index[c], r, weight[c]);
                         }
                     }
                     Ok(acc)

@@ -127,7 +127,7 @@ pub fn golden_spiral_axes(n: usize) -> Vec<Vector3> {
 /// The squared-exponential kernel on unit vectors.
 #[inline(always)]
 fn se_kernel(a: &Vector3, b: &Vector3, variance: f64, inv_2l2: f64) -> f64 {
-    variance * (-(a - b).norm_squared() * inv_2l2).exp()
+    variance * crate::fastexp::exp(-(a - b).norm_squared() * inv_2l2)
 }
 
 /// GP visibility (eq. `gp_vis_approx`) with its factorised sample covariance.
@@ -136,6 +136,8 @@ fn se_kernel(a: &Vector3, b: &Vector3, variance: f64, inv_2l2: f64) -> f64 {
 pub struct GpVisibility {
     params: GpParams,
     axes: Vec<Vector3>,
+    /// The axes' coordinates, one array each (structure of arrays, for vectorised loops).
+    soa: [Vec<f64>; 3],
     chol: Cholesky<f64, Dyn>,
     cos_alpha: f64,
     inv_2l2: f64,
@@ -172,10 +174,12 @@ impl GpVisibility {
             variance: params.variance,
             noise: params.noise,
         })?;
+        let soa = [0, 1, 2].map(|c| axes.iter().map(|a| a[c]).collect::<Vec<f64>>());
         Ok(Self {
             cos_alpha: params.hfov_deg.to_radians().cos(),
             params,
             axes,
+            soa,
             chol,
             inv_2l2,
         })
@@ -207,9 +211,19 @@ impl VisibilityApprox for GpVisibility {
         self.axes.len()
     }
     fn rotational(&self, z: &Vector3, out: &mut [f64]) {
-        for (o, a) in out.iter_mut().zip(&self.axes) {
-            *o = se_kernel(z, a, self.params.variance, self.inv_2l2);
-        }
+        let n = self.axes.len();
+        let (ax, ay, az) = (&self.soa[0][..n], &self.soa[1][..n], &self.soa[2][..n]);
+        let out = &mut out[..n];
+        let (var, s) = (self.params.variance, self.inv_2l2);
+        crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                for g in 0..n {
+                    let (dx, dy, dz) = (z.x - ax[g], z.y - ay[g], z.z - az[g]);
+                    out[g] = var * crate::fastexp::exp(-(dx * dx + dy * dy + dz * dz) * s);
+                }
+            },
+        )
     }
     fn rotational_jacobian(&self, z: &Vector3, out: &mut [Vector3]) {
         for (o, a) in out.iter_mut().zip(&self.axes) {
@@ -218,10 +232,18 @@ impl VisibilityApprox for GpVisibility {
         }
     }
     fn positional_samples(&self, u: &Vector3, out: &mut [f64]) {
+        let n = self.axes.len();
+        let (ax, ay, az) = (&self.soa[0][..n], &self.soa[1][..n], &self.soa[2][..n]);
+        let out = &mut out[..n];
         let (k_s, ca) = (self.params.k_s, self.cos_alpha);
-        for (o, a) in out.iter_mut().zip(&self.axes) {
-            *o = sigmoid_visibility(a.dot(u), ca, k_s);
-        }
+        crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                for g in 0..n {
+                    out[g] = sigmoid_visibility(ax[g] * u.x + ay[g] * u.y + az[g] * u.z, ca, k_s);
+                }
+            },
+        )
     }
     fn positional_samples_jacobian(&self, u: &Vector3, out: &mut [Vector3]) {
         let (k_s, ca) = (self.params.k_s, self.cos_alpha);

@@ -3,5 +3,5 @@
 /// `v_sig(theta) = 1 / (1 + exp(-k_s (cos(theta) - cos(alpha))))` (eq. `sigmoid_vis_func`).
 #[inline(always)]
 pub fn sigmoid_visibility(cos_theta: f64, cos_alpha: f64, k_s: f64) -> f64 {
-    1.0 / (1.0 + (-k_s * (cos_theta - cos_alpha)).exp())
+    1.0 / (1.0 + crate::fastexp::exp(-k_s * (cos_theta - cos_alpha)))
 }

@@ -1,0 +1,62 @@
+//! Runtime dispatch of hot loops to an AVX-512 or AVX2 build of the same code.
+//!
+//! The crate is compiled for baseline x86-64 (SSE2, two f64 lanes). [`dispatch`] runs a closure
+//! inside a function compiled with AVX-512F (else AVX2) enabled when the CPU has it, so its inlined
+//! loops are vectorised eight (four) lanes wide. The closure performs the same IEEE operations in the same order
+//! either way (no FMA contraction), so results are bit-identical with and without AVX2.
+#![allow(unsafe_code)]
+
+/// Whether the running CPU has AVX2 (cached by `std`).
+#[inline(always)]
+pub fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Whether the running CPU has AVX-512F.
+#[inline(always)]
+pub fn has_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn run_avx512<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_avx2<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
+/// Runs `f`, compiled for AVX2 when available.
+#[inline(always)]
+pub fn dispatch<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512() {
+        // SAFETY: the CPU supports AVX-512F (checked just above).
+        return unsafe { run_avx512(f) };
+    }
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU supports AVX2 (checked just above), the only requirement of
+        // `run_avx2`'s target feature.
+        return unsafe { run_avx2(f) };
+    }
+    f()
+}
