@@ -94,7 +94,7 @@ impl<T: LandmarkSelector + ?Sized> LandmarkSelector for &T {
     }
 }
 
-impl<T: LandmarkSelector + ?Sized + Send> LandmarkSelector for Box<T> {
+impl<T: LandmarkSelector + ?Sized> LandmarkSelector for Box<T> {
     fn admits(&self, position: &Vector3, index: usize, landmark: &Point3) -> bool {
         (**self).admits(position, index, landmark)
     }

@@ -1,1 +1,29 @@
-pub fn x() {}
+//! # fif-sim: seeded synthetic landmarks and poses for FIF experiments
+//!
+//! Everything random takes a seed and is reproducible (a [`rand::rngs::StdRng`] seeded with
+//! `seed_from_u64`, rand pinned in the workspace). Conventions (poses, quaternions) are those of
+//! `fif-core`.
+//!
+//! - [`landmarks`]: uniform box (the paper's 1000 landmarks in 10 x 10 x 5 m).
+//! - [`poses`]: uniform positions with uniform random rotations.
+//! - [`threshold`]: the random "just localizable" landmark sets of Sec. V-B.
+//! - [`files`]: the landmark and pose CSV files of the `fif` CLI.
+
+pub mod files;
+pub mod landmarks;
+pub mod poses;
+pub mod threshold;
+
+pub use files::{FileError, read_landmarks, read_poses, write_landmarks, write_poses};
+pub use landmarks::{
+    PAPER_FIELD_MAX, PAPER_FIELD_MIN, PAPER_LANDMARK_MAX, PAPER_LANDMARK_MIN, PAPER_RESOLUTION,
+    paper_landmarks, uniform_box,
+};
+pub use poses::{random_poses, uniform_rotation};
+pub use threshold::threshold_landmark_sets;
+
+/// The seeded generator used everywhere.
+pub fn rng(seed: u64) -> rand::rngs::StdRng {
+    use rand::SeedableRng;
+    rand::rngs::StdRng::seed_from_u64(seed)
+}

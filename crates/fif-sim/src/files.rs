@@ -1,0 +1,251 @@
+//! Landmark CSV (`x,y,z`) and pose CSV (`tx,ty,tz,qw,qx,qy,qz`) files, with errors that name the
+//! file, the line and the field. Extra columns are ignored; column order is free.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use fif_core::{FifError, Point3, Pose};
+
+/// A file that could not be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// The OS said no.
+    #[error("{path}: {why}")]
+    Io {
+        /// The file.
+        path: String,
+        /// Why.
+        why: String,
+    },
+    /// The header lacks a column.
+    #[error("{path}: header has no column '{column}' (expected {expected})")]
+    MissingColumn {
+        /// The file.
+        path: String,
+        /// The missing column.
+        column: String,
+        /// The expected header.
+        expected: String,
+    },
+    /// A cell is bad.
+    #[error("{path}: line {line} (row {row}), field '{field}': {why} (value '{value}')")]
+    BadCell {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// 0-based data row.
+        row: usize,
+        /// The column name.
+        field: String,
+        /// The cell text.
+        value: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// A row is bad as a whole.
+    #[error("{path}: line {line} (row {row}): {source}")]
+    BadRow {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// 0-based data row.
+        row: usize,
+        /// The core's complaint.
+        source: FifError,
+    },
+    /// No data rows.
+    #[error("{path}: {what} file has no data rows")]
+    Empty {
+        /// The file.
+        path: String,
+        /// landmark or pose.
+        what: String,
+    },
+}
+
+/// Reads a CSV of numbers with the given columns; returns one array per row.
+fn read_table<const N: usize>(
+    path: &Path,
+    columns: [&str; N],
+    what: &str,
+) -> Result<Vec<(usize, [f64; N])>, FileError> {
+    let p = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| FileError::Io {
+        path: p.clone(),
+        why: e.to_string(),
+    })?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let expected = columns.join(",");
+    let (_, header) = lines.next().ok_or_else(|| FileError::Empty {
+        path: p.clone(),
+        what: what.into(),
+    })?;
+    let names: Vec<&str> = header
+        .split(',')
+        .map(|s| s.trim().trim_start_matches('\u{feff}'))
+        .collect();
+    let mut idx = [0usize; N];
+    for (k, c) in columns.iter().enumerate() {
+        idx[k] = names
+            .iter()
+            .position(|n| n == c)
+            .ok_or_else(|| FileError::MissingColumn {
+                path: p.clone(),
+                column: (*c).into(),
+                expected: expected.clone(),
+            })?;
+    }
+    let mut out = Vec::new();
+    for (row, (ln, line)) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let mut vals = [0.0; N];
+        for k in 0..N {
+            let bad = |value: &str, why: &str| FileError::BadCell {
+                path: p.clone(),
+                line: ln + 1,
+                row,
+                field: columns[k].into(),
+                value: value.into(),
+                why: why.into(),
+            };
+            let cell = cells.get(idx[k]).ok_or_else(|| bad("", "missing cell"))?;
+            let v: f64 = cell.parse().map_err(|_| bad(cell, "not a number"))?;
+            if !v.is_finite() {
+                return Err(bad(cell, "not finite"));
+            }
+            vals[k] = v;
+        }
+        out.push((ln + 1, vals));
+    }
+    if out.is_empty() {
+        return Err(FileError::Empty {
+            path: p,
+            what: what.into(),
+        });
+    }
+    Ok(out)
+}
+
+/// Reads a landmark CSV with header `x,y,z`. An empty file is an error.
+pub fn read_landmarks(path: &Path) -> Result<Vec<Point3>, FileError> {
+    Ok(read_table(path, ["x", "y", "z"], "landmark")?
+        .into_iter()
+        .map(|(_, v)| Point3::new(v[0], v[1], v[2]))
+        .collect())
+}
+
+/// Reads a pose CSV with header `tx,ty,tz,qw,qx,qy,qz` (Hamilton quaternion of `R_wc`),
+/// applying the core's quaternion policy (norm within 1e-6 of 1, then normalised).
+pub fn read_poses(path: &Path) -> Result<Vec<Pose>, FileError> {
+    let p = path.display().to_string();
+    read_table(path, ["tx", "ty", "tz", "qw", "qx", "qy", "qz"], "pose")?
+        .into_iter()
+        .enumerate()
+        .map(|(row, (line, v))| {
+            Pose::from_quaternion([v[0], v[1], v[2]], [v[3], v[4], v[5], v[6]]).map_err(|source| {
+                FileError::BadRow {
+                    path: p.clone(),
+                    line,
+                    row,
+                    source,
+                }
+            })
+        })
+        .collect()
+}
+
+fn write(path: &Path, text: &str) -> Result<(), FileError> {
+    fif_core::io::write_atomic(path, text.as_bytes()).map_err(|e| FileError::Io {
+        path: path.display().to_string(),
+        why: e.to_string(),
+    })
+}
+
+/// Writes a landmark CSV (atomically), full precision.
+pub fn write_landmarks(path: &Path, landmarks: &[Point3]) -> Result<(), FileError> {
+    let mut s = String::from("x,y,z\n");
+    for p in landmarks {
+        let _ = writeln!(s, "{},{},{}", p.x, p.y, p.z);
+    }
+    write(path, &s)
+}
+
+/// Writes a pose CSV (atomically), full precision.
+pub fn write_poses(path: &Path, poses: &[Pose]) -> Result<(), FileError> {
+    let mut s = String::from("tx,ty,tz,qw,qx,qy,qz\n");
+    for p in poses {
+        let q = p.quaternion();
+        let t = p.translation;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{}",
+            t.x, t.y, t.z, q[0], q[1], q[2], q[3]
+        );
+    }
+    write(path, &s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tmp(name: &str, text: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("fif-sim-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let lm = crate::paper_landmarks(1);
+        let poses = crate::random_poses(20, [-1.0; 3], [1.0; 3], 2);
+        let (a, b) = (tmp("lm.csv", ""), tmp("poses.csv", ""));
+        write_landmarks(&a, &lm).unwrap();
+        write_poses(&b, &poses).unwrap();
+        assert_eq!(read_landmarks(&a).unwrap(), lm);
+        for (p, q) in read_poses(&b).unwrap().iter().zip(&poses) {
+            assert!((p.rotation.matrix() - q.rotation.matrix()).norm() < 1e-15);
+            assert_eq!(p.translation, q.translation);
+        }
+    }
+
+    #[test]
+    fn errors_name_file_line_and_field() {
+        let e = read_landmarks(&tmp("a.csv", "x,y\n1,2\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a.csv") && e.contains("'z'"), "{e}");
+        let e = read_landmarks(&tmp("b.csv", "x,y,z\n1,2,3\n1,oops,3\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("b.csv") && e.contains("line 3") && e.contains("'y'") && e.contains("oops"),
+            "{e}"
+        );
+        let e = read_landmarks(&tmp("c.csv", "x,y,z\n1,NaN,3\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not finite"), "{e}");
+        let e = read_landmarks(&tmp("d.csv", "x,y,z\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no data rows"), "{e}");
+        let e = read_poses(&tmp(
+            "e.csv",
+            "tx,ty,tz,qw,qx,qy,qz\n0,0,0,1,0,0,0\n0,0,0,0.9,0,0,0\n",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("e.csv") && e.contains("line 3") && e.contains("norm"),
+            "{e}"
+        );
+    }
+}
