@@ -165,3 +165,24 @@ fn query_gradient(bencher: divan::Bencher, arg: &str) {
         metric.eval_with_gradient(&tri, p).unwrap().d_rotation.x
     });
 }
+
+/// One call of the GP positional-sample kernel: 1000 bearings x N_s axes (single thread).
+#[divan::bench(args = [30, 150])]
+fn kernel_gp_samples_1000(bencher: divan::Bencher, n_s: usize) {
+    let gp = GpVisibility::shipped(n_s).unwrap();
+    let us: Vec<Vector3> = SETTING
+        .landmarks
+        .iter()
+        .map(|p| p.coords.normalize())
+        .collect();
+    let (ux, uy, uz): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+        us.iter().map(|u| u.x).collect(),
+        us.iter().map(|u| u.y).collect(),
+        us.iter().map(|u| u.z).collect(),
+    );
+    let mut out = vec![0.0; 1000 * n_s];
+    bencher.bench_local(|| {
+        fif_core::VisibilityApprox::positional_samples_batch(&gp, &ux, &uy, &uz, &mut out, 1000);
+        out[7]
+    });
+}

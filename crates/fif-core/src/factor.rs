@@ -2,17 +2,18 @@
 //! (eq. `general_info_pif`) and the trace factor `C_Tr = sum_i v_p,i Tr(I_i)`
 //! (eq. `general_trace_pif`), computed at one position as matrix products.
 //!
-//! With the positional samples `S` (`N_v x L`, one column per admitted landmark), the packed
+//! With the positional samples `S` (`L x N_v`, one row per admitted landmark), the packed
 //! landmark FIMs `U` (`L x 21`) and the positional map `A` (identity, or `K^{-1}` for the GP),
-//! `C_I = A (S U)` (`N_v x 21`) and `C_Tr = A (S tr)`: one GEMM per position, with `A` applied
-//! once after the sum. Only the 21 unique entries of each symmetric 6x6 block are kept.
+//! `C_I = A (S^T U)` (`N_v x 21`) and `C_Tr = A (S^T tr)`: one GEMM per position, with `A` applied
+//! once after the sum. Only the 21 unique entries of each symmetric 6x6 block are kept. The
+//! samples and FIMs are computed in batches over landmarks (vectorised across landmarks).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DMatrixView};
 use serde::{Deserialize, Serialize};
 
-use crate::fim::landmark_fim_packed;
+use crate::fim::{landmark_fim_traces_batch, landmark_fims_batch};
 use crate::predicate::LandmarkSelector;
-use crate::sym6::{SYM6_LEN, trace};
+use crate::sym6::SYM6_LEN;
 use crate::visibility::{VisibilityApprox, VisibilityModel};
 use crate::{Point3, Vector3};
 
@@ -40,9 +41,12 @@ impl FactorKind {
 /// Reusable buffers for [`positional_factor`] (one per worker thread).
 #[derive(Debug, Clone)]
 pub struct FactorScratch {
-    samples: DMatrix<f64>,
-    fims: DMatrix<f64>,
-    traces: DVector<f64>,
+    ld: usize,
+    p: [Vec<f64>; 3],
+    u: [Vec<f64>; 3],
+    samples: Vec<f64>,
+    fims: Vec<f64>,
+    traces: Vec<f64>,
     product: DMatrix<f64>,
 }
 
@@ -50,11 +54,14 @@ impl FactorScratch {
     /// Buffers for up to `max_landmarks` landmarks with `model`.
     pub fn new(model: &VisibilityModel, max_landmarks: usize) -> Self {
         let n = model.len();
-        let l = max_landmarks.max(1);
+        let ld = max_landmarks.max(1);
         Self {
-            samples: DMatrix::zeros(n, l),
-            fims: DMatrix::zeros(l, SYM6_LEN),
-            traces: DVector::zeros(l),
+            ld,
+            p: std::array::from_fn(|_| vec![0.0; ld]),
+            u: std::array::from_fn(|_| vec![0.0; ld]),
+            samples: vec![0.0; ld * n],
+            fims: vec![0.0; ld * SYM6_LEN],
+            traces: vec![0.0; ld],
             product: DMatrix::zeros(n, SYM6_LEN),
         }
     }
@@ -74,9 +81,11 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
 ) {
     let n = model.len();
     debug_assert_eq!(out.len(), n * kind.width());
-    if scratch.samples.ncols() < landmarks.len() {
+    if scratch.ld < landmarks.len() || scratch.product.nrows() != n {
         *scratch = FactorScratch::new(model, landmarks.len());
     }
+    let ld = scratch.ld;
+    // Gather the admitted landmarks and their unit bearings (structure of arrays).
     let mut l = 0;
     for (i, p) in landmarks.iter().enumerate() {
         if !selector.admits(position, i, p) {
@@ -87,16 +96,9 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
         if norm <= 0.0 {
             continue;
         }
-        let u = d / norm;
-        model.positional_samples(&u, scratch.samples.column_mut(l).as_mut_slice());
-        let fim = landmark_fim_packed(position, p, inv_sigma2);
-        match kind {
-            FactorKind::Information => {
-                for (j, v) in fim.iter().enumerate() {
-                    scratch.fims[(l, j)] = *v;
-                }
-            }
-            FactorKind::Trace => scratch.traces[l] = trace(&fim),
+        for a in 0..3 {
+            scratch.p[a][l] = p[a];
+            scratch.u[a][l] = d[a] / norm;
         }
         l += 1;
     }
@@ -104,13 +106,25 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
         out.fill(0.0);
         return;
     }
-    let s = scratch.samples.columns(0, l);
+    let [px, py, pz] = &scratch.p;
+    let [ux, uy, uz] = &scratch.u;
+    model.positional_samples_batch(&ux[..l], &uy[..l], &uz[..l], &mut scratch.samples, ld);
     match kind {
         FactorKind::Information => {
-            let u = scratch.fims.rows(0, l);
-            scratch.product.gemm(1.0, &s, &u, 0.0);
+            landmark_fims_batch(
+                position,
+                &px[..l],
+                &py[..l],
+                &pz[..l],
+                inv_sigma2,
+                &mut scratch.fims,
+                ld,
+            );
+            // S^T as an N_v x l view of the l x N_v column-major samples; U as l x 21.
+            let st = DMatrixView::from_slice_with_strides(&scratch.samples, n, l, ld, 1);
+            let u = DMatrixView::from_slice_with_strides(&scratch.fims, l, SYM6_LEN, 1, ld);
+            scratch.product.gemm(1.0, &st, &u, 0.0);
             model.apply_positional_map(scratch.product.as_mut_slice(), SYM6_LEN);
-            // column-major N_v x 21 -> row-major.
             for k in 0..n {
                 for j in 0..SYM6_LEN {
                     out[k * SYM6_LEN + j] = scratch.product[(k, j)];
@@ -118,11 +132,19 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
             }
         }
         FactorKind::Trace => {
-            let t = scratch.traces.rows(0, l);
-            let mut o = DVector::zeros(n);
-            o.gemv(1.0, &s, &t, 0.0);
-            model.apply_positional_map(o.as_mut_slice(), 1);
-            out.copy_from_slice(o.as_slice());
+            landmark_fim_traces_batch(
+                position,
+                &px[..l],
+                &py[..l],
+                &pz[..l],
+                inv_sigma2,
+                &mut scratch.traces,
+            );
+            let t = &scratch.traces[..l];
+            for (g, o) in out.iter_mut().enumerate() {
+                *o = crate::sym6::dot(&scratch.samples[g * ld..g * ld + l], t);
+            }
+            model.apply_positional_map(out, 1);
         }
     }
 }

@@ -1,10 +1,10 @@
 //! A branch-free `exp` that the compiler vectorises inside loops (the GP's kernel and sigmoid
 //! evaluations are the build's and the query's hot spots; libm's scalar `exp` is a call per
-//! value). Relative error within a few ulp of `f64::exp` on `[-708, 709]`.
+//! value). Relative error below 1e-14 of `f64::exp` on `[-708, 709]`.
 //!
 //! Method: `x = n ln2 + r`, `|r| <= ln2/2`, with `n` rounded by the `1.5 * 2^52` trick (so the
 //! integer `n` is read from the mantissa bits without a float-to-int conversion); `exp(r)` by its
-//! Taylor series to degree 13 (truncation error below 5e-18); `2^n` assembled in the exponent bits.
+//! Taylor series to degree 11 (truncation error below 7e-15 relative); `2^n` assembled in the exponent bits.
 
 const LOG2E: f64 = std::f64::consts::LOG2_E;
 const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-01;
@@ -18,9 +18,7 @@ pub fn exp(x: f64) -> f64 {
     let y = xc * LOG2E + ROUND_MAGIC;
     let n = y - ROUND_MAGIC;
     let r = (xc - n * LN2_HI) - n * LN2_LO;
-    let mut p = 1.0 / 6_227_020_800.0; // 1/13!
-    p = p * r + 1.0 / 479_001_600.0;
-    p = p * r + 1.0 / 39_916_800.0;
+    let mut p = 1.0 / 39_916_800.0; // 1/11!
     p = p * r + 1.0 / 3_628_800.0;
     p = p * r + 1.0 / 362_880.0;
     p = p * r + 1.0 / 40_320.0;
@@ -44,7 +42,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn matches_std_exp_to_a_few_ulp() {
+    fn matches_std_exp_to_1e_14_relative() {
         let mut worst = 0.0f64;
         let mut x = -707.9;
         while x < 709.0 {
@@ -64,7 +62,7 @@ mod tests {
             let (a, b) = (exp(x), x.exp());
             worst = worst.max(((a - b) / b).abs());
         }
-        assert!(worst < 1e-15, "worst relative error {worst:e}");
+        assert!(worst < 1e-14, "worst relative error {worst:e}");
         assert_eq!(exp(-800.0), 0.0);
         assert_eq!(exp(800.0), f64::INFINITY);
         assert!(exp(f64::NAN).is_nan());

@@ -81,6 +81,119 @@ pub fn landmark_fim_packed(t: &Vector3, p: &Point3, inv_sigma2: f64) -> Sym6 {
     out
 }
 
+/// Landmarks per block in the batched kernels.
+const BLOCK: usize = 8;
+
+/// The packed FIMs of many landmarks (`px[i], py[i], pz[i]`) seen from `t`, as an `L x 21`
+/// column-major matrix with leading dimension `ld`: `out[k * ld + i]` is entry `k` of `I_i`.
+/// Same arithmetic as [`landmark_fim_packed`], computed in blocks of landmarks so that the
+/// compiler vectorises across landmarks.
+pub fn landmark_fims_batch(
+    t: &Vector3,
+    px: &[f64],
+    py: &[f64],
+    pz: &[f64],
+    inv_sigma2: f64,
+    out: &mut [f64],
+    ld: usize,
+) {
+    crate::simd::dispatch(
+        #[inline(always)]
+        || fims_batch_kernel(t, px, py, pz, inv_sigma2, out, ld),
+    )
+}
+
+#[inline(always)]
+fn fims_batch_kernel(
+    t: &Vector3,
+    px: &[f64],
+    py: &[f64],
+    pz: &[f64],
+    inv_sigma2: f64,
+    out: &mut [f64],
+    ld: usize,
+) {
+    let l = px.len();
+    let (py, pz) = (&py[..l], &pz[..l]);
+    let mut i0 = 0;
+    while i0 < l {
+        let nb = BLOCK.min(l - i0);
+        let mut blk = [[0.0f64; BLOCK]; SYM6_LEN];
+        // Branch-free across the block so that it vectorises across landmarks.
+        for b in 0..BLOCK {
+            let i = (i0 + b).min(l - 1);
+            let (x, y, z) = (px[i], py[i], pz[i]);
+            let (dx, dy, dz) = (x - t.x, y - t.y, z - t.z);
+            let n2 = dx * dx + dy * dy + dz * dz;
+            let w = if n2 > 0.0 { inv_sigma2 / n2 } else { 0.0 };
+            let q = if n2 > 0.0 { w / n2 } else { 0.0 };
+            let g = [
+                -dx,
+                -dy,
+                -dz,
+                -(y * dz - z * dy),
+                -(z * dx - x * dz),
+                -(x * dy - y * dx),
+            ];
+            let p2 = x * x + y * y + z * z;
+            let btb = [
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                z,
+                -y, //
+                1.0,
+                0.0,
+                -z,
+                0.0,
+                x, //
+                1.0,
+                y,
+                -x,
+                0.0, //
+                p2 - x * x,
+                -x * y,
+                -x * z, //
+                p2 - y * y,
+                -y * z, //
+                p2 - z * z,
+            ];
+            for k in 0..SYM6_LEN {
+                let (r, c) = crate::sym6::SYM6_ENTRIES[k];
+                blk[k][b] = w * btb[k] - q * g[r] * g[c];
+            }
+        }
+        for k in 0..SYM6_LEN {
+            out[k * ld + i0..k * ld + i0 + nb].copy_from_slice(&blk[k][..nb]);
+        }
+        i0 += nb;
+    }
+}
+
+/// `Tr(I_i)` of many landmarks: `w (3 + 2|p|^2) - q (n^2 + |p x d|^2)` (the traces of
+/// `w B^T B` and `q g g^T`).
+pub fn landmark_fim_traces_batch(
+    t: &Vector3,
+    px: &[f64],
+    py: &[f64],
+    pz: &[f64],
+    inv_sigma2: f64,
+    out: &mut [f64],
+) {
+    let l = px.len();
+    let (py, pz, out) = (&py[..l], &pz[..l], &mut out[..l]);
+    for i in 0..l {
+        let (x, y, z) = (px[i], py[i], pz[i]);
+        let (dx, dy, dz) = (x - t.x, y - t.y, z - t.z);
+        let n2 = dx * dx + dy * dy + dz * dz;
+        let w = if n2 > 0.0 { inv_sigma2 / n2 } else { 0.0 };
+        let q = if n2 > 0.0 { w / n2 } else { 0.0 };
+        let (cx, cy, cz) = (y * dz - z * dy, z * dx - x * dz, x * dy - y * dx);
+        out[i] = w * (3.0 + 2.0 * (x * x + y * y + z * z)) - q * (n2 + cx * cx + cy * cy + cz * cz);
+    }
+}
+
 /// The derivatives `d I_i / d t_j`, `j = 0, 1, 2`, of [`landmark_fim_packed`] with respect to the
 /// camera position.
 pub fn landmark_fim_position_jacobian(t: &Vector3, p: &Point3, inv_sigma2: f64) -> [Sym6; 3] {
@@ -156,6 +269,40 @@ mod tests {
             (lit - packed).norm() <= 1e-12 * lit.norm(),
             "{lit} vs {packed}"
         );
+    }
+
+    #[test]
+    fn batched_fims_and_traces_equal_the_single_landmark_kernel() {
+        let t = Vector3::new(0.4, -0.2, 1.0);
+        let pts: Vec<Point3> = (0..13)
+            .map(|i| {
+                Point3::new(
+                    i as f64 * 0.7 - 3.0,
+                    (i * i) as f64 * 0.1 - 2.0,
+                    1.5 - i as f64 * 0.3,
+                )
+            })
+            .collect();
+        let (px, py, pz): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+            pts.iter().map(|p| p.x).collect(),
+            pts.iter().map(|p| p.y).collect(),
+            pts.iter().map(|p| p.z).collect(),
+        );
+        let ld = 16;
+        let mut out = vec![0.0; ld * SYM6_LEN];
+        let mut tr = vec![0.0; 13];
+        landmark_fims_batch(&t, &px, &py, &pz, 2.0, &mut out, ld);
+        landmark_fim_traces_batch(&t, &px, &py, &pz, 2.0, &mut tr);
+        for (i, p) in pts.iter().enumerate() {
+            let f = landmark_fim_packed(&t, p, 2.0);
+            for k in 0..SYM6_LEN {
+                assert!(
+                    (out[k * ld + i] - f[k]).abs() <= 1e-15 * (1.0 + f[k].abs()),
+                    "{i} {k}"
+                );
+            }
+            assert!((tr[i] - crate::sym6::trace(&f)).abs() < 1e-12 * tr[i].abs());
+        }
     }
 
     #[test]

@@ -245,6 +245,30 @@ impl VisibilityApprox for GpVisibility {
             },
         )
     }
+    fn positional_samples_batch(
+        &self,
+        ux: &[f64],
+        uy: &[f64],
+        uz: &[f64],
+        out: &mut [f64],
+        ld: usize,
+    ) {
+        let l = ux.len();
+        let (uy, uz) = (&uy[..l], &uz[..l]);
+        let (k_s, ca) = (self.params.k_s, self.cos_alpha);
+        crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                for g in 0..self.axes.len() {
+                    let (ax, ay, az) = (self.soa[0][g], self.soa[1][g], self.soa[2][g]);
+                    let col = &mut out[g * ld..g * ld + l];
+                    for i in 0..l {
+                        col[i] = sigmoid_visibility(ax * ux[i] + ay * uy[i] + az * uz[i], ca, k_s);
+                    }
+                }
+            },
+        )
+    }
     fn positional_samples_jacobian(&self, u: &Vector3, out: &mut [Vector3]) {
         let (k_s, ca) = (self.params.k_s, self.cos_alpha);
         for (o, a) in out.iter_mut().zip(&self.axes) {

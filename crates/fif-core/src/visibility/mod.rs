@@ -36,6 +36,26 @@ pub trait VisibilityApprox {
     fn rotational_jacobian(&self, z: &Vector3, out: &mut [Vector3]);
     /// The positional samples `s(u)` (length `N_v`), `v_p = A s`.
     fn positional_samples(&self, u: &Vector3, out: &mut [f64]);
+    /// The positional samples of many bearings at once (the build's hot path):
+    /// `out[g * ld + i] = s_g(u_i)` for `u_i = (ux[i], uy[i], uz[i])`, i.e. an `L x N_v`
+    /// column-major matrix with leading dimension `ld >= L`.
+    fn positional_samples_batch(
+        &self,
+        ux: &[f64],
+        uy: &[f64],
+        uz: &[f64],
+        out: &mut [f64],
+        ld: usize,
+    ) {
+        let n = self.len();
+        let mut tmp = vec![0.0; n];
+        for i in 0..ux.len() {
+            self.positional_samples(&Vector3::new(ux[i], uy[i], uz[i]), &mut tmp);
+            for g in 0..n {
+                out[g * ld + i] = tmp[g];
+            }
+        }
+    }
     /// `d s / d u`, one gradient per sample.
     fn positional_samples_jacobian(&self, u: &Vector3, out: &mut [Vector3]);
     /// Applies `A` in place to the column-major `N_v x cols` matrix `data`.
@@ -95,6 +115,16 @@ impl VisibilityApprox for VisibilityModel {
     }
     fn positional_samples_jacobian(&self, u: &Vector3, out: &mut [Vector3]) {
         dispatch!(self, m => m.positional_samples_jacobian(u, out))
+    }
+    fn positional_samples_batch(
+        &self,
+        ux: &[f64],
+        uy: &[f64],
+        uz: &[f64],
+        out: &mut [f64],
+        ld: usize,
+    ) {
+        dispatch!(self, m => m.positional_samples_batch(ux, uy, uz, out, ld))
     }
     fn apply_positional_map(&self, data: &mut [f64], cols: usize) {
         dispatch!(self, m => m.apply_positional_map(data, cols))

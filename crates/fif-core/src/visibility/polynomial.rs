@@ -160,6 +160,44 @@ impl VisibilityApprox for PolynomialVisibility {
             out[m] = pw[0][a[0] as usize] * pw[1][a[1] as usize] * pw[2][a[2] as usize];
         }
     }
+    fn positional_samples_batch(
+        &self,
+        ux: &[f64],
+        uy: &[f64],
+        uz: &[f64],
+        out: &mut [f64],
+        ld: usize,
+    ) {
+        let l = ux.len();
+        let p = self.order();
+        // pw[axis * (p + 1) + k][i] = u_axis[i]^k
+        let mut pw = vec![vec![1.0; l]; 3 * (p + 1)];
+        for (axis, u) in [ux, &uy[..l], &uz[..l]].into_iter().enumerate() {
+            for k in 1..=p {
+                let (lo, hi) = pw.split_at_mut(axis * (p + 1) + k);
+                let (prev, cur) = (&lo[axis * (p + 1) + k - 1], &mut hi[0]);
+                for i in 0..l {
+                    cur[i] = prev[i] * u[i];
+                }
+            }
+        }
+        crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                for (m, a) in self.exponents.iter().enumerate() {
+                    let (x, y, z) = (
+                        &pw[a[0] as usize],
+                        &pw[(p + 1) + a[1] as usize],
+                        &pw[2 * (p + 1) + a[2] as usize],
+                    );
+                    let col = &mut out[m * ld..m * ld + l];
+                    for i in 0..l {
+                        col[i] = x[i] * y[i] * z[i];
+                    }
+                }
+            },
+        )
+    }
     fn positional_samples_jacobian(&self, u: &Vector3, out: &mut [Vector3]) {
         let pw = self.powers(u);
         for (m, a) in self.exponents.iter().enumerate() {
@@ -286,6 +324,16 @@ impl VisibilityApprox for QuadraticVisibility {
     }
     fn positional_samples_jacobian(&self, u: &Vector3, out: &mut [Vector3]) {
         self.poly.positional_samples_jacobian(u, out)
+    }
+    fn positional_samples_batch(
+        &self,
+        ux: &[f64],
+        uy: &[f64],
+        uz: &[f64],
+        out: &mut [f64],
+        ld: usize,
+    ) {
+        self.poly.positional_samples_batch(ux, uy, uz, out, ld)
     }
     fn apply_positional_map(&self, _data: &mut [f64], _cols: usize) {}
     fn name(&self) -> String {
