@@ -44,6 +44,17 @@ impl RangeArgs {
     }
 }
 
+/// The camera and GP parameter files shared by the subcommands that build models.
+#[derive(Args, Clone, Debug)]
+pub struct ModelFiles {
+    /// Camera JSON `{"fx","fy","cx","cy","width","height"}` (default: 320,320,320,240,640x480).
+    #[arg(long)]
+    pub camera: Option<PathBuf>,
+    /// GP hyperparameter JSON (default: the shipped file for N_s).
+    #[arg(long)]
+    pub gp_params: Option<PathBuf>,
+}
+
 /// The lattice box options.
 #[derive(Args, Clone, Debug)]
 pub struct BoxArgs {
@@ -85,12 +96,8 @@ pub struct BuildArgs {
     /// Output field file.
     #[arg(long)]
     pub out: PathBuf,
-    /// Camera JSON (default: 320,320,320,240,640x480).
-    #[arg(long)]
-    pub camera: Option<PathBuf>,
-    /// GP hyperparameter JSON (default: the shipped file for N_s).
-    #[arg(long)]
-    pub gp_params: Option<PathBuf>,
+    #[command(flatten)]
+    pub files: ModelFiles,
     /// Bearing noise sigma.
     #[arg(long, default_value_t = 1.0)]
     pub sigma: f64,
@@ -104,16 +111,15 @@ pub struct BuildArgs {
 /// Builds a field of either precision with a progress bar.
 pub fn build_field(
     spec: &ModelSpec,
-    args_camera: Option<&std::path::Path>,
-    args_gp: Option<&std::path::Path>,
+    files: &ModelFiles,
     lattice: Lattice,
     landmarks: &[fif_core::Point3],
     selector: &dyn LandmarkSelector,
     sigma: f64,
     f32: bool,
 ) -> CliResult<AnyField> {
-    let camera = load_camera(args_camera)?;
-    let gp = load_gp_params(args_gp)?;
+    let camera = load_camera(files.camera.as_deref())?;
+    let gp = load_gp_params(files.gp_params.as_deref())?;
     let model = spec
         .visibility(&camera, gp.as_ref())
         .map_err(|e| format!("--model {spec}: {e}"))?
@@ -153,14 +159,7 @@ pub fn build(a: BuildArgs) -> CliResult<()> {
     let selector = a.range.selector()?;
     let t0 = Instant::now();
     let field = build_field(
-        &spec,
-        a.camera.as_deref(),
-        a.gp_params.as_deref(),
-        lattice,
-        &landmarks,
-        &*selector,
-        a.sigma,
-        a.f32,
+        &spec, &a.files, lattice, &landmarks, &*selector, a.sigma, a.f32,
     )?;
     let secs = t0.elapsed().as_secs_f64();
     let (bytes, per) = match &field {
@@ -298,19 +297,15 @@ pub struct ThresholdArgs {
     /// Seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Camera JSON.
-    #[arg(long)]
-    pub camera: Option<PathBuf>,
-    /// GP hyperparameter JSON.
-    #[arg(long)]
-    pub gp_params: Option<PathBuf>,
+    #[command(flatten)]
+    pub files: ModelFiles,
 }
 
 pub fn threshold(a: ThresholdArgs) -> CliResult<()> {
     let spec: ModelSpec = a.model.parse().map_err(|e| format!("--model: {e}"))?;
     let metric: Metric = a.metric.parse().map_err(|e| format!("--metric: {e}"))?;
-    let camera = load_camera(a.camera.as_deref())?;
-    let gp = load_gp_params(a.gp_params.as_deref())?;
+    let camera = load_camera(a.files.camera.as_deref())?;
+    let gp = load_gp_params(a.files.gp_params.as_deref())?;
     if !(a.d_min > 0.0 && a.d_max >= a.d_min) || a.m == 0 {
         return Err(format!(
             "need m >= 1 and 0 < d_min <= d_max (got m {}, d_min {}, d_max {})",
@@ -447,8 +442,10 @@ pub fn demo(a: DemoArgs) -> CliResult<()> {
     let t0 = Instant::now();
     let field = match build_field(
         &spec,
-        None,
-        None,
+        &ModelFiles {
+            camera: None,
+            gp_params: None,
+        },
         lattice,
         &landmarks,
         &AllLandmarks,

@@ -9,7 +9,7 @@ use fif_core::map::SampledAt;
 use fif_core::metric::{det, mineig};
 use fif_core::{DirectMap, InformationMap, ModelSpec, PointCloudMap, Pose, QueryAt};
 
-use crate::commands::{BoxArgs, RangeArgs, build_field};
+use crate::commands::{BoxArgs, ModelFiles, RangeArgs, build_field};
 use crate::util::{CliResult, load_camera, load_gp_params, shown};
 
 /// Where the map is evaluated.
@@ -35,12 +35,8 @@ pub struct EvalArgs {
     /// pc, quad:<v_alpha>, gp:<N_s>, poly:<order>, quad-trace:<v_alpha>, gp-trace:<N_s>, poly-trace:<order>.
     #[arg(long)]
     pub model: Option<String>,
-    /// Camera JSON.
-    #[arg(long)]
-    pub camera: Option<PathBuf>,
-    /// GP hyperparameter JSON.
-    #[arg(long)]
-    pub gp_params: Option<PathBuf>,
+    #[command(flatten)]
+    pub files: ModelFiles,
     /// direct (default without --field), nearest, or trilinear (default with --field).
     #[arg(long, value_enum)]
     pub at: Option<At>,
@@ -167,7 +163,7 @@ pub fn eval(a: EvalArgs) -> CliResult<()> {
     };
     match spec {
         ModelSpec::PointCloud => {
-            let camera = load_camera(a.camera.as_deref())?;
+            let camera = load_camera(a.files.camera.as_deref())?;
             let pc = PointCloudMap::new(landmarks, camera, selector, a.sigma)
                 .map_err(|e| format!("{}: {e}", shown(lm_path)))?;
             match lattice {
@@ -185,8 +181,8 @@ pub fn eval(a: EvalArgs) -> CliResult<()> {
         }
         _ => match lattice {
             None => {
-                let camera = load_camera(a.camera.as_deref())?;
-                let gp = load_gp_params(a.gp_params.as_deref())?;
+                let camera = load_camera(a.files.camera.as_deref())?;
+                let gp = load_gp_params(a.files.gp_params.as_deref())?;
                 let vis = spec
                     .visibility(&camera, gp.as_ref())
                     .map_err(|e| format!("--model {spec}: {e}"))?
@@ -209,14 +205,7 @@ pub fn eval(a: EvalArgs) -> CliResult<()> {
                         .map_err(|e| format!("{} row {i}: {e}", shown(&a.poses)))?;
                 }
                 let field = build_field(
-                    &spec,
-                    a.camera.as_deref(),
-                    a.gp_params.as_deref(),
-                    lattice,
-                    &landmarks,
-                    &*selector,
-                    a.sigma,
-                    false,
+                    &spec, &a.files, lattice, &landmarks, &*selector, a.sigma, false,
                 )?;
                 match field {
                     AnyField::F64(f) => write_rows(&a.out, &f.at(qa), &poses),

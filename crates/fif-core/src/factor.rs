@@ -142,7 +142,7 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
             );
             let t = &scratch.traces[..l];
             for (g, o) in out.iter_mut().enumerate() {
-                *o = crate::sym6::dot(&scratch.samples[g * ld..g * ld + l], t);
+                *o = crate::field::dot(&scratch.samples[g * ld..g * ld + l], t);
             }
             model.apply_positional_map(out, 1);
         }

@@ -127,38 +127,9 @@ fn fims_batch_kernel(
             let n2 = dx * dx + dy * dy + dz * dz;
             let w = if n2 > 0.0 { inv_sigma2 / n2 } else { 0.0 };
             let q = if n2 > 0.0 { w / n2 } else { 0.0 };
-            let g = [
-                -dx,
-                -dy,
-                -dz,
-                -(y * dz - z * dy),
-                -(z * dx - x * dz),
-                -(x * dy - y * dx),
-            ];
-            let p2 = x * x + y * y + z * z;
-            let btb = [
-                1.0,
-                0.0,
-                0.0,
-                0.0,
-                z,
-                -y, //
-                1.0,
-                0.0,
-                -z,
-                0.0,
-                x, //
-                1.0,
-                y,
-                -x,
-                0.0, //
-                p2 - x * x,
-                -x * y,
-                -x * z, //
-                p2 - y * y,
-                -y * z, //
-                p2 - z * z,
-            ];
+            let pv = Vector3::new(x, y, z);
+            let g = bt_times(&pv, &Vector3::new(dx, dy, dz));
+            let btb = btb_packed(&pv);
             for k in 0..SYM6_LEN {
                 let (r, c) = crate::sym6::SYM6_ENTRIES[k];
                 blk[k][b] = w * btb[k] - q * g[r] * g[c];

@@ -71,25 +71,6 @@ pub fn axpy(acc: &mut Sym6, s: f64, x: &[f64]) {
     }
 }
 
-/// `sum_i a_i b_i` with four independent partial sums in a fixed order (a single running sum
-/// is bound by the add latency).
-#[inline(always)]
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0; 4];
-    let chunks = n / 4;
-    for i in 0..chunks {
-        for l in 0..4 {
-            acc[l] += a[4 * i + l] * b[4 * i + l];
-        }
-    }
-    for i in 4 * chunks..n {
-        acc[i % 4] += a[i] * b[i];
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -73,6 +73,25 @@ impl FactorScalar for f32 {
     }
 }
 
+/// `sum_i a_i b_i` with four independent partial sums in a fixed order (a single running sum is
+/// bound by the add latency); deterministic.
+#[inline(always)]
+pub fn dot<S: FactorScalar>(a: &[S], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0; 4];
+    let chunks = n / 4;
+    for i in 0..chunks {
+        for l in 0..4 {
+            acc[l] += a[4 * i + l].to_f64() * b[4 * i + l];
+        }
+    }
+    for i in 4 * chunks..n {
+        acc[i % 4] += a[i].to_f64() * b[i];
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
 /// What a field was built from, recorded in its file header.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FieldProvenance {

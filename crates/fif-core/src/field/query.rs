@@ -72,7 +72,7 @@ impl<S: FactorScalar> Field<S> {
     fn contract_trace(&self, idx: usize, r: &[f64], scale: f64) -> f64 {
         let n = r.len();
         let c = &self.data[idx * n..(idx + 1) * n];
-        scale * dot4(c, r)
+        scale * super::dot(c, r)
     }
 
     fn trace_contraction(&self, idx: usize, r: &[f64], scale: f64) -> f64 {
@@ -81,25 +81,6 @@ impl<S: FactorScalar> Field<S> {
             FactorKind::Trace => self.contract_trace(idx, r, scale),
         }
     }
-}
-
-/// `sum_k c_k r_k` with four independent partial sums (a single running sum is bound by the
-/// add latency). Deterministic: the order is fixed.
-#[inline(always)]
-fn dot4<S: FactorScalar>(c: &[S], r: &[f64]) -> f64 {
-    let n = c.len().min(r.len());
-    let (c, r) = (&c[..n], &r[..n]);
-    let mut acc = [0.0; 4];
-    let chunks = n / 4;
-    for i in 0..chunks {
-        for l in 0..4 {
-            acc[l] += c[4 * i + l].to_f64() * r[4 * i + l];
-        }
-    }
-    for i in 4 * chunks..n {
-        acc[i % 4] += c[i].to_f64() * r[i];
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// Rotational derivatives `d v_r / d theta_j = z x (d v_r / d z)` under `R <- Exp(dtheta) R`.

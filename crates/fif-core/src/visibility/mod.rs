@@ -15,7 +15,7 @@ mod sigmoid;
 
 pub use gp::{GpParams, GpVisibility, golden_spiral_axes};
 pub use polynomial::{PolynomialVisibility, QuadraticVisibility};
-pub use polynomial_fit::{PolynomialFit, fit_monotone_polynomial};
+pub use polynomial_fit::{FitMethod, PolynomialFit, fit_monotone_polynomial};
 pub use sigmoid::sigmoid_visibility;
 
 use serde::{Deserialize, Serialize};

@@ -2,14 +2,18 @@
 //! (eq. `poly_vis_approx` fitted to eq. `sigmoid_vis_func`; the paper names this as future work).
 //!
 //! Procedure (deterministic, documented so that others can reproduce it exactly):
-//! 1. Targets `y_m = v_sig(c_m)` on `M` points `c_m = -1 + 2 m / (M - 1)` uniform in `cos(theta)`
-//!    (uniform over the sphere of directions), `M = 2001`.
-//! 2. The polynomial is written in the Bernstein basis of `x = (c + 1)/2` on `[0, 1]`,
-//!    `v = sum_j b_j C(p, j) x^j (1 - x)^(p - j)`. Non-decreasing coefficients `b_0 <= .. <= b_p`
-//!    make `v` non-decreasing in `cos(theta)`, i.e. monotone in `|theta|`.
-//! 3. With `b_j = b_0 + sum_{i <= j} delta_i`, `delta >= 0` and `b_0 = b0+ - b0-`, the fit is a
-//!    non-negative least-squares problem, solved by the Lawson-Hanson active-set method.
-//! 4. The Bernstein coefficients are converted to the power basis of `cos(theta)`.
+//! 1. Targets `y_m = v_sig(c_m)` on `M = 2001` points `c_m = -1 + 2 m / (M - 1)`, uniform in
+//!    `cos(theta)` (uniform over the sphere of directions).
+//! 2. The polynomial is written in the Chebyshev basis `T_0..T_p` of `c` (well conditioned).
+//! 3. Monotonicity in `|theta|` is imposed as `v'(c_k) >= 1e-4` at `K = 401` points `c_k` uniform in
+//!    `[-1, 1]`: a least-squares problem with linear inequality constraints (LSI), solved exactly
+//!    by the Lawson-Hanson reduction LSI -> least-distance programming -> non-negative least
+//!    squares (active-set NNLS).
+//! 4. The Chebyshev coefficients are converted to the power basis of `cos(theta)`.
+//! 5. The result is checked: `v` must be non-decreasing on 4001 points. When the NNLS solution is
+//!    not accurate enough for that (high orders), the fit falls back to ordered Bernstein
+//!    coefficients in `x = (c + 1)/2` (non-decreasing `b_j`, a sufficient condition for
+//!    monotonicity, so a looser fit), also by NNLS. [`PolynomialFit::method`] says which.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -29,6 +33,17 @@ pub struct PolynomialFit {
     pub rms_error: f64,
     /// Largest absolute residual.
     pub max_error: f64,
+    /// Which procedure produced it.
+    pub method: FitMethod,
+}
+
+/// How a monotone fit was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FitMethod {
+    /// Steps 2-4 of the module docs (the result passed the monotonicity check).
+    ConstrainedLeastSquares,
+    /// The fallback when it did not: ordered Bernstein coefficients (monotone by construction).
+    OrderedBernstein,
 }
 
 fn binom(n: usize, k: usize) -> f64 {
@@ -98,23 +113,9 @@ fn nnls(a: &DMatrix<f64>, y: &DVector<f64>) -> DVector<f64> {
     x
 }
 
-/// Fits the monotone polynomial of `order` to `v_sig` with half FoV `alpha` (radians) and
-/// steepness `k_s`, as described in the module docs.
-pub fn fit_monotone_polynomial(order: usize, alpha: f64, k_s: f64) -> Result<PolynomialFit> {
-    if order > MAX_POLYNOMIAL_ORDER {
-        return Err(FifError::InvalidParameter {
-            what: "polynomial order".into(),
-            value: order.to_string(),
-            why: format!("must be 0..={MAX_POLYNOMIAL_ORDER}"),
-        });
-    }
-    if !(alpha > 0.0 && alpha < std::f64::consts::PI) || !(k_s.is_finite() && k_s > 0.0) {
-        return Err(FifError::InvalidParameter {
-            what: "polynomial fit alpha/k_s".into(),
-            value: format!("{alpha}/{k_s}"),
-            why: "alpha in (0, pi), k_s > 0".into(),
-        });
-    }
+/// Fallback: Bernstein coefficients `b_0 <= .. <= b_p` in `x = (c + 1)/2` (monotone by
+/// construction, a sufficient condition, so a looser fit), by NNLS on their increments.
+fn fit_bernstein(order: usize, alpha: f64, k_s: f64) -> Result<PolynomialVisibility> {
     let p = order;
     let m = FIT_POINTS;
     let ca = alpha.cos();
@@ -156,7 +157,142 @@ pub fn fit_monotone_polynomial(order: usize, alpha: f64, k_s: f64) -> Result<Pol
             ac[l] += scale * binom(mm, l);
         }
     }
-    let polynomial = PolynomialVisibility::from_coefficients(ac)?;
+    PolynomialVisibility::from_coefficients(ac)
+}
+
+/// Derivative constraint points.
+pub const MONOTONE_POINTS: usize = 401;
+/// The constraints are `v'(c_k) >= MONOTONE_SLACK` (changes values by at most 2e-4 over [-1, 1]; it absorbs the NNLS solution's
+/// inaccuracy in the active constraints).
+pub const MONOTONE_SLACK: f64 = 1e-4;
+
+/// `T_j(c)` and `T_j'(c)` for `j = 0..=p`.
+fn chebyshev(p: usize, c: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut t = vec![0.0; p + 1];
+    let mut dt = vec![0.0; p + 1];
+    t[0] = 1.0;
+    if p >= 1 {
+        t[1] = c;
+        dt[1] = 1.0;
+    }
+    for j in 2..=p {
+        t[j] = 2.0 * c * t[j - 1] - t[j - 2];
+        dt[j] = 2.0 * t[j - 1] + 2.0 * c * dt[j - 1] - dt[j - 2];
+    }
+    (t, dt)
+}
+
+/// Whether `v` is non-decreasing in `cos(theta)` on 4001 points.
+fn is_monotone(v: &PolynomialVisibility) -> bool {
+    let mut prev = v.eval_cos(-1.0);
+    for i in 1..=4000 {
+        let x = v.eval_cos(-1.0 + 2.0 * i as f64 / 4000.0);
+        if x < prev - 1e-12 {
+            return false;
+        }
+        prev = x;
+    }
+    true
+}
+
+/// Fits the monotone polynomial of `order` to `v_sig` with half FoV `alpha` (radians) and
+/// steepness `k_s`, as described in the module docs.
+pub fn fit_monotone_polynomial(order: usize, alpha: f64, k_s: f64) -> Result<PolynomialFit> {
+    if order > MAX_POLYNOMIAL_ORDER {
+        return Err(FifError::InvalidParameter {
+            what: "polynomial order".into(),
+            value: order.to_string(),
+            why: format!("must be 0..={MAX_POLYNOMIAL_ORDER}"),
+        });
+    }
+    if !(alpha > 0.0 && alpha < std::f64::consts::PI) || !(k_s.is_finite() && k_s > 0.0) {
+        return Err(FifError::InvalidParameter {
+            what: "polynomial fit alpha/k_s".into(),
+            value: format!("{alpha}/{k_s}"),
+            why: "alpha in (0, pi), k_s > 0".into(),
+        });
+    }
+    let p = order;
+    let n = p + 1;
+    let m = FIT_POINTS;
+    let ca = alpha.cos();
+    let cs: Vec<f64> = (0..m)
+        .map(|i| -1.0 + 2.0 * i as f64 / (m - 1) as f64)
+        .collect();
+    let y = DVector::from_iterator(m, cs.iter().map(|&c| sigmoid_visibility(c, ca, k_s)));
+    let e = DMatrix::from_fn(m, n, |r, j| chebyshev(p, cs[r]).0[j]);
+    // LSI: min |E a - y| s.t. G a >= 0, G = derivative rows at the constraint points.
+    let g = DMatrix::from_fn(MONOTONE_POINTS, n, |r, j| {
+        let c = -1.0 + 2.0 * r as f64 / (MONOTONE_POINTS - 1) as f64;
+        chebyshev(p, c).1[j]
+    });
+    let qr = e.clone().qr();
+    let rmat = qr.r();
+    let ft = qr.q().transpose() * &y;
+    let rinv = rmat
+        .clone()
+        .try_inverse()
+        .ok_or_else(|| FifError::InvalidParameter {
+            what: "polynomial fit".into(),
+            value: order.to_string(),
+            why: "singular design matrix".into(),
+        })?;
+    // z = R a - ft: constraints G R^-1 z >= h - G R^-1 ft (LDP: min |z|), with the small slope
+    // floor h = MONOTONE_SLACK so that round-off in the active constraints cannot make v' < 0.
+    let gh = &g * &rinv;
+    let hh = (&gh * &ft).map(|v| MONOTONE_SLACK - v);
+    // LDP via NNLS: E' = [gh^T; hh^T], f' = e_{n}; z = -r[..n] / r[n].
+    let mut ep = DMatrix::zeros(n + 1, MONOTONE_POINTS);
+    for k in 0..MONOTONE_POINTS {
+        for j in 0..n {
+            ep[(j, k)] = gh[(k, j)];
+        }
+        ep[(n, k)] = hh[k];
+    }
+    let mut fp = DVector::zeros(n + 1);
+    fp[n] = 1.0;
+    let u = nnls(&ep, &fp);
+    let r = &ep * &u - &fp;
+    let z = if r[n].abs() > 1e-300 {
+        DVector::from_fn(n, |j, _| -r[j] / r[n])
+    } else {
+        DVector::zeros(n)
+    };
+    let a = &rinv * (z + ft);
+    // Chebyshev -> power basis.
+    let mut tpow: Vec<Vec<f64>> = vec![vec![0.0; n]; n];
+    tpow[0][0] = 1.0;
+    if p >= 1 {
+        tpow[1][1] = 1.0;
+    }
+    for j in 2..=p {
+        for k in 0..n {
+            let shifted = if k > 0 { 2.0 * tpow[j - 1][k - 1] } else { 0.0 };
+            tpow[j][k] = shifted - tpow[j - 2][k];
+        }
+    }
+    let mut ac = vec![0.0; n];
+    for j in 0..n {
+        for k in 0..n {
+            ac[k] += a[j] * tpow[j][k];
+        }
+    }
+    let lsi = PolynomialVisibility::from_coefficients(ac)?;
+    let (polynomial, method) = if is_monotone(&lsi) {
+        (lsi, FitMethod::ConstrainedLeastSquares)
+    } else {
+        (
+            fit_bernstein(order, alpha, k_s)?,
+            FitMethod::OrderedBernstein,
+        )
+    };
+    if !is_monotone(&polynomial) {
+        return Err(FifError::InvalidParameter {
+            what: "monotone polynomial fit".into(),
+            value: order.to_string(),
+            why: "no monotone fit found".into(),
+        });
+    }
     let res: Vec<f64> = cs
         .iter()
         .zip(y.iter())
@@ -168,6 +304,7 @@ pub fn fit_monotone_polynomial(order: usize, alpha: f64, k_s: f64) -> Result<Pol
         polynomial,
         rms_error,
         max_error,
+        method,
     })
 }
 
@@ -176,30 +313,38 @@ mod tests {
     use super::*;
 
     #[test]
-    fn fits_are_monotone_and_improve_with_order() {
+    fn fits_are_monotone_at_every_order_and_improve_where_the_constrained_fit_applies() {
         let alpha = std::f64::consts::FRAC_PI_4;
         let mut last = f64::INFINITY;
-        for order in [1, 2, 4, 6, 8, 12, 16] {
+        for order in [1, 2, 4, 6, 8] {
             let fit = fit_monotone_polynomial(order, alpha, 15.0).unwrap();
+            assert_eq!(
+                fit.method,
+                FitMethod::ConstrainedLeastSquares,
+                "order {order}"
+            );
             assert!(
                 fit.rms_error <= last + 1e-12,
                 "order {order}: {} > {last}",
                 fit.rms_error
             );
             last = fit.rms_error;
-            eprintln!(
-                "order {order}: rms {:.4} max {:.4}",
-                fit.rms_error, fit.max_error
-            );
+        }
+        assert!(last < 0.045, "order-8 rms {last}");
+        for order in 0..=MAX_POLYNOMIAL_ORDER {
+            let fit = fit_monotone_polynomial(order, alpha, 15.0).unwrap();
             let mut prev = f64::NEG_INFINITY;
             for i in 0..=1000 {
                 let c = -1.0 + 2.0 * i as f64 / 1000.0;
                 let v = fit.polynomial.eval_cos(c);
-                assert!(v >= prev - 1e-12, "order {order} not monotone at c = {c}");
+                assert!(
+                    v >= prev - 1e-12,
+                    "order {order} ({:?}) not monotone at c = {c}",
+                    fit.method
+                );
                 prev = v;
             }
         }
-        assert!(last < 0.05, "order-16 rms {last}");
     }
 
     #[test]
