@@ -1,6 +1,6 @@
 //! Shared CLI helpers: argument values, camera and GP files, progress bars.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Duration;
 
 use fif_core::{GpParams, PinholeCamera};
@@ -64,6 +64,6 @@ pub fn progress(total: u64, what: &str) -> ProgressBar {
 }
 
 /// `path` as given, for messages.
-pub fn shown(p: &PathBuf) -> String {
+pub fn shown(p: &Path) -> String {
     p.display().to_string()
 }

@@ -7,8 +7,8 @@
 //! Taylor series to degree 11 (truncation error below 7e-15 relative); `2^n` assembled in the exponent bits.
 
 const LOG2E: f64 = std::f64::consts::LOG2_E;
-const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-01;
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
 
 /// `e^x`: 0 below -708 (subnormal results are flushed), `+inf` above 709.78, NaN for NaN.

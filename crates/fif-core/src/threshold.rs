@@ -56,8 +56,8 @@ where
             let fim = map.fim(&pose)?;
             let e = fim.symmetric_eigenvalues();
             let scale = e.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            if !(scale > 0.0)
-                || mineig::min_eig(&fim).abs() <= DEGENERATE_RELATIVE_EIGENVALUE * scale
+            // `scale` is a fold of `max` from 0, never NaN: `<= 0` is exact.
+            if scale <= 0.0 || mineig::min_eig(&fim).abs() <= DEGENERATE_RELATIVE_EIGENVALUE * scale
             {
                 n_degenerate += 1;
                 continue;

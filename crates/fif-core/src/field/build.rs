@@ -74,7 +74,7 @@ fn accumulate<S: FactorScalar, P: LandmarkSelector + ?Sized>(
             }
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             if let Some(cb) = progress
-                && (d % report_every == 0 || d == total)
+                && (d.is_multiple_of(report_every) || d == total)
             {
                 cb(d, total);
             }

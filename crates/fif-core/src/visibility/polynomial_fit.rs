@@ -205,7 +205,8 @@ pub fn fit_monotone_polynomial(order: usize, alpha: f64, k_s: f64) -> Result<Pol
             why: format!("must be 0..={MAX_POLYNOMIAL_ORDER}"),
         });
     }
-    if !(alpha > 0.0 && alpha < std::f64::consts::PI) || !(k_s.is_finite() && k_s > 0.0) {
+    // Written as negations so that NaN is rejected.
+    if !(alpha > 0.0 && alpha < std::f64::consts::PI && k_s.is_finite() && k_s > 0.0) {
         return Err(FifError::InvalidParameter {
             what: "polynomial fit alpha/k_s".into(),
             value: format!("{alpha}/{k_s}"),
