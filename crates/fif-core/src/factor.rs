@@ -38,6 +38,11 @@ impl FactorKind {
     }
 }
 
+/// Up to this many visibility components, the information factor is accumulated landmark by
+/// landmark as outer products `C += s_i (x) I_i` (vectorised, `C` stays in L1); above it, one
+/// GEMM per position (packing the operands costs as much as multiplying them for small `N_v`).
+pub const OUTER_PRODUCT_MAX_COMPONENTS: usize = 24;
+
 /// Reusable buffers for [`positional_factor`] (one per worker thread).
 #[derive(Debug, Clone)]
 pub struct FactorScratch {
@@ -64,6 +69,14 @@ impl FactorScratch {
             traces: vec![0.0; ld],
             product: DMatrix::zeros(n, SYM6_LEN),
         }
+    }
+}
+
+/// Applies the positional map to a row-major `N_v x w` factor: the GP's row-oriented Cholesky
+/// substitution, the identity for polynomials.
+fn apply_map_rows(model: &VisibilityModel, out: &mut [f64], w: usize) {
+    if let VisibilityModel::Gp(gp) = model {
+        gp.solve_rows(out, w);
     }
 }
 
@@ -110,6 +123,27 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
     let [ux, uy, uz] = &scratch.u;
     model.positional_samples_batch(&ux[..l], &uy[..l], &uz[..l], &mut scratch.samples, ld);
     match kind {
+        FactorKind::Information if n <= OUTER_PRODUCT_MAX_COMPONENTS => {
+            let samples = &scratch.samples;
+            crate::simd::dispatch(
+                #[inline(always)]
+                || {
+                    out.fill(0.0);
+                    for i in 0..l {
+                        let p = Point3::new(px[i], py[i], pz[i]);
+                        let f = crate::fim::landmark_fim_packed(position, &p, inv_sigma2);
+                        for k in 0..n {
+                            let s = samples[k * ld + i];
+                            let row = &mut out[k * SYM6_LEN..(k + 1) * SYM6_LEN];
+                            for j in 0..SYM6_LEN {
+                                row[j] += s * f[j];
+                            }
+                        }
+                    }
+                },
+            );
+            apply_map_rows(model, out, SYM6_LEN);
+        }
         FactorKind::Information => {
             landmark_fims_batch(
                 position,
@@ -124,12 +158,12 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
             let st = DMatrixView::from_slice_with_strides(&scratch.samples, n, l, ld, 1);
             let u = DMatrixView::from_slice_with_strides(&scratch.fims, l, SYM6_LEN, 1, ld);
             scratch.product.gemm(1.0, &st, &u, 0.0);
-            model.apply_positional_map(scratch.product.as_mut_slice(), SYM6_LEN);
             for k in 0..n {
                 for j in 0..SYM6_LEN {
                     out[k * SYM6_LEN + j] = scratch.product[(k, j)];
                 }
             }
+            apply_map_rows(model, out, SYM6_LEN);
         }
         FactorKind::Trace => {
             landmark_fim_traces_batch(
@@ -144,7 +178,7 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
             for (g, o) in out.iter_mut().enumerate() {
                 *o = crate::field::dot(&scratch.samples[g * ld..g * ld + l], t);
             }
-            model.apply_positional_map(out, 1);
+            apply_map_rows(model, out, 1);
         }
     }
 }

@@ -14,22 +14,30 @@ const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
 /// `e^x`: 0 below -708 (subnormal results are flushed), `+inf` above 709.78, NaN for NaN.
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
+    exp_fused(x, false)
+}
+
+/// [`exp`] with the polynomial evaluated by fused multiply-adds when `fma` (pass a constant,
+/// from [`crate::simd::dispatch_fma`], so that the branch folds away).
+#[inline(always)]
+pub fn exp_fused(x: f64, fma: bool) -> f64 {
+    let step = |p: f64, r: f64, c: f64| if fma { p.mul_add(r, c) } else { p * r + c };
     let xc = x.clamp(-708.0, 709.0);
     let y = xc * LOG2E + ROUND_MAGIC;
     let n = y - ROUND_MAGIC;
     let r = (xc - n * LN2_HI) - n * LN2_LO;
     let mut p = 1.0 / 39_916_800.0; // 1/11!
-    p = p * r + 1.0 / 3_628_800.0;
-    p = p * r + 1.0 / 362_880.0;
-    p = p * r + 1.0 / 40_320.0;
-    p = p * r + 1.0 / 5_040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
+    p = step(p, r, 1.0 / 3_628_800.0);
+    p = step(p, r, 1.0 / 362_880.0);
+    p = step(p, r, 1.0 / 40_320.0);
+    p = step(p, r, 1.0 / 5_040.0);
+    p = step(p, r, 1.0 / 720.0);
+    p = step(p, r, 1.0 / 120.0);
+    p = step(p, r, 1.0 / 24.0);
+    p = step(p, r, 1.0 / 6.0);
+    p = step(p, r, 0.5);
+    p = step(p, r, 1.0);
+    p = step(p, r, 1.0);
     let ni = (y.to_bits() as i64).wrapping_sub(ROUND_MAGIC.to_bits() as i64);
     let scale = f64::from_bits(((ni + 1023) << 52) as u64);
     let v = p * scale;
@@ -66,5 +74,11 @@ mod tests {
         assert_eq!(exp(-800.0), 0.0);
         assert_eq!(exp(800.0), f64::INFINITY);
         assert!(exp(f64::NAN).is_nan());
+        let mut x = -50.0;
+        while x < 50.0 {
+            let (a, b) = (exp_fused(x, true), x.exp());
+            assert!(((a - b) / b).abs() < 1e-14, "fused at {x}");
+            x += 0.37;
+        }
     }
 }

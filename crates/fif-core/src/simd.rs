@@ -44,6 +44,37 @@ fn run_avx2<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn run_avx2_fma<R>(f: impl FnOnce(bool) -> R) -> R {
+    f(true)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn run_avx512_fma<R>(f: impl FnOnce(bool) -> R) -> R {
+    f(true)
+}
+
+/// Like [`dispatch`], for kernels that can use fused multiply-adds: `f(true)` runs compiled for
+/// AVX-512F or AVX2+FMA (where `f64::mul_add` is one instruction), `f(false)` is the plain
+/// fallback (where `mul_add` would be a slow library call). Results of the two differ by
+/// round-off only.
+#[inline(always)]
+pub fn dispatch_fma<R>(f: impl FnOnce(bool) -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512() {
+        // SAFETY: the CPU supports AVX-512F (checked just above).
+        return unsafe { run_avx512_fma(f) };
+    }
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+        return unsafe { run_avx2_fma(f) };
+    }
+    f(false)
+}
+
 /// Runs `f`, compiled for AVX2 when available.
 #[inline(always)]
 pub fn dispatch<R>(f: impl FnOnce() -> R) -> R {

@@ -139,6 +139,9 @@ pub struct GpVisibility {
     /// The axes' coordinates, one array each (structure of arrays, for vectorised loops).
     soa: [Vec<f64>; 3],
     chol: Cholesky<f64, Dyn>,
+    /// The Cholesky factor `L` (`K = L L^T`), row-major, for the row-oriented substitution of
+    /// [`GpVisibility::solve_rows`].
+    l_rows: Vec<f64>,
     cos_alpha: f64,
     inv_2l2: f64,
 }
@@ -175,12 +178,18 @@ impl GpVisibility {
             noise: params.noise,
         })?;
         let soa = [0, 1, 2].map(|c| axes.iter().map(|a| a[c]).collect::<Vec<f64>>());
+        let lm = chol.l();
+        let l_rows = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| lm[(i, j)])
+            .collect();
         Ok(Self {
             cos_alpha: params.hfov_deg.to_radians().cos(),
             params,
             axes,
             soa,
             chol,
+            l_rows,
             inv_2l2,
         })
     }
@@ -198,6 +207,49 @@ impl GpVisibility {
     /// The sample axes `z_g`.
     pub fn axes(&self) -> &[Vector3] {
         &self.axes
+    }
+
+    /// Solves `K X = M` in place for a row-major `N_s x w` matrix `m` by forward and backward
+    /// substitution with the Cholesky factor (`L Y = M`, then `L^T X = Y`); each step is a
+    /// `w`-wide row operation, vectorised.
+    pub fn solve_rows(&self, m: &mut [f64], w: usize) {
+        let n = self.axes.len();
+        let l = &self.l_rows;
+        crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                for i in 0..n {
+                    let (done, rest) = m.split_at_mut(i * w);
+                    let row = &mut rest[..w];
+                    for j in 0..i {
+                        let lij = l[i * n + j];
+                        let src = &done[j * w..(j + 1) * w];
+                        for c in 0..w {
+                            row[c] -= lij * src[c];
+                        }
+                    }
+                    let inv = 1.0 / l[i * n + i];
+                    for v in row.iter_mut() {
+                        *v *= inv;
+                    }
+                }
+                for i in (0..n).rev() {
+                    let (head, tail) = m.split_at_mut((i + 1) * w);
+                    let row = &mut head[i * w..];
+                    for j in i + 1..n {
+                        let lji = l[j * n + i];
+                        let src = &tail[(j - i - 1) * w..(j - i) * w];
+                        for c in 0..w {
+                            row[c] -= lji * src[c];
+                        }
+                    }
+                    let inv = 1.0 / l[i * n + i];
+                    for v in row.iter_mut() {
+                        *v *= inv;
+                    }
+                }
+            },
+        )
     }
 
     /// The sigmoid target `v_sig` for a bearing-axis cosine.
@@ -256,14 +308,19 @@ impl VisibilityApprox for GpVisibility {
         let l = ux.len();
         let (uy, uz) = (&uy[..l], &uz[..l]);
         let (k_s, ca) = (self.params.k_s, self.cos_alpha);
-        crate::simd::dispatch(
+        crate::simd::dispatch_fma(
             #[inline(always)]
-            || {
+            |fma| {
                 for g in 0..self.axes.len() {
                     let (ax, ay, az) = (self.soa[0][g], self.soa[1][g], self.soa[2][g]);
                     let col = &mut out[g * ld..g * ld + l];
                     for i in 0..l {
-                        col[i] = sigmoid_visibility(ax * ux[i] + ay * uy[i] + az * uz[i], ca, k_s);
+                        col[i] = super::sigmoid::sigmoid_visibility_fused(
+                            ax * ux[i] + ay * uy[i] + az * uz[i],
+                            ca,
+                            k_s,
+                            fma,
+                        );
                     }
                 }
             },
@@ -308,6 +365,32 @@ mod tests {
             for (g, z) in gp.axes().iter().enumerate() {
                 let v = gp.visibility(z, &u);
                 assert!((v - s[g]).abs() < 1e-6, "N_s={n} g={g}: {v} vs {}", s[g]);
+            }
+        }
+    }
+
+    #[test]
+    fn row_solve_equals_cholesky_solve() {
+        let gp = GpVisibility::shipped(50).unwrap();
+        let w = 21;
+        let m: Vec<f64> = (0..50 * w)
+            .map(|i| ((i * 37 % 101) as f64 - 50.0) / 7.0)
+            .collect();
+        let mut rows = m.clone();
+        gp.solve_rows(&mut rows, w);
+        // column-major copy through the nalgebra path
+        let mut cols: Vec<f64> = (0..w)
+            .flat_map(|c| (0..50).map(move |r| (r, c)))
+            .map(|(r, c)| m[r * w + c])
+            .collect();
+        gp.apply_positional_map(&mut cols, w);
+        for r in 0..50 {
+            for c in 0..w {
+                let (a, b) = (rows[r * w + c], cols[c * 50 + r]);
+                assert!(
+                    (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                    "{r} {c}: {a} vs {b}"
+                );
             }
         }
     }

@@ -23,6 +23,8 @@ pub struct PolynomialVisibility {
     exponents: Vec<[u8; 3]>,
     /// `c_{|a|} * multinomial(a)` per monomial.
     weights: Vec<f64>,
+    /// Per monomial of degree >= 1: `(parent, axis)` with `u^a = u^parent * u_axis`.
+    parents: Vec<(usize, usize)>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -77,10 +79,28 @@ impl PolynomialVisibility {
                 }
             }
         }
+        let parents = exponents
+            .iter()
+            .map(|a| {
+                let Some(axis) = (0..3).find(|&k| a[k] > 0) else {
+                    return (0, 0);
+                };
+                let mut b = *a;
+                b[axis] -= 1;
+                (
+                    exponents
+                        .iter()
+                        .position(|e| *e == b)
+                        .expect("graded order holds every parent"),
+                    axis,
+                )
+            })
+            .collect();
         Ok(Self {
             coefficients,
             exponents,
             weights,
+            parents,
         })
     }
 
@@ -168,31 +188,20 @@ impl VisibilityApprox for PolynomialVisibility {
         out: &mut [f64],
         ld: usize,
     ) {
+        // Graded order: monomial 0 is 1; every later one is its parent (earlier) times one axis.
         let l = ux.len();
-        let p = self.order();
-        // pw[axis * (p + 1) + k][i] = u_axis[i]^k
-        let mut pw = vec![vec![1.0; l]; 3 * (p + 1)];
-        for (axis, u) in [ux, &uy[..l], &uz[..l]].into_iter().enumerate() {
-            for k in 1..=p {
-                let (lo, hi) = pw.split_at_mut(axis * (p + 1) + k);
-                let (prev, cur) = (&lo[axis * (p + 1) + k - 1], &mut hi[0]);
-                for i in 0..l {
-                    cur[i] = prev[i] * u[i];
-                }
-            }
-        }
+        let axes = [ux, &uy[..l], &uz[..l]];
         crate::simd::dispatch(
             #[inline(always)]
             || {
-                for (m, a) in self.exponents.iter().enumerate() {
-                    let (x, y, z) = (
-                        &pw[a[0] as usize],
-                        &pw[(p + 1) + a[1] as usize],
-                        &pw[2 * (p + 1) + a[2] as usize],
-                    );
-                    let col = &mut out[m * ld..m * ld + l];
+                out[..l].fill(1.0);
+                for (m, &(parent, axis)) in self.parents.iter().enumerate().skip(1) {
+                    let (head, tail) = out.split_at_mut(m * ld);
+                    let src = &head[parent * ld..parent * ld + l];
+                    let u = axes[axis];
+                    let dst = &mut tail[..l];
                     for i in 0..l {
-                        col[i] = x[i] * y[i] * z[i];
+                        dst[i] = src[i] * u[i];
                     }
                 }
             },
