@@ -70,19 +70,28 @@ impl<M: InformationMap + ?Sized> InformationMap for &M {
     }
 }
 
-/// Runs `f` on a zeroed scratch slice of length `n`, on the stack when small.
+thread_local! {
+    static QUERY_SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` on a scratch slice of length `n` (contents unspecified: callers overwrite it), on the
+/// stack when small, else a per-thread buffer reused across queries (no zeroing, no allocation).
 #[inline(always)]
 pub(crate) fn with_buffers<R>(n: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
     if n <= 32 {
         let mut buf = [0.0f64; 32];
-        f(&mut buf[..n])
-    } else if n <= 256 {
-        let mut buf = [0.0f64; 256];
-        f(&mut buf[..n])
-    } else {
-        let mut buf = vec![0.0; n];
-        f(&mut buf)
+        return f(&mut buf[..n]);
     }
+    QUERY_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut v) => {
+            if v.len() < n {
+                v.resize(n, 0.0);
+            }
+            f(&mut v[..n])
+        }
+        // Re-entered (a query inside a query): a fresh buffer.
+        Err(_) => f(&mut vec![0.0; n]),
+    })
 }
 
 /// The separable approximation summed over the landmarks at the exact pose position, no grid:

@@ -267,12 +267,13 @@ impl VisibilityApprox for GpVisibility {
         let (ax, ay, az) = (&self.soa[0][..n], &self.soa[1][..n], &self.soa[2][..n]);
         let out = &mut out[..n];
         let (var, s) = (self.params.variance, self.inv_2l2);
-        crate::simd::dispatch(
+        crate::simd::dispatch_fma(
             #[inline(always)]
-            || {
+            |fma| {
                 for g in 0..n {
                     let (dx, dy, dz) = (z.x - ax[g], z.y - ay[g], z.z - az[g]);
-                    out[g] = var * crate::fastexp::exp(-(dx * dx + dy * dy + dz * dz) * s);
+                    out[g] =
+                        var * crate::fastexp::exp_fused(-(dx * dx + dy * dy + dz * dz) * s, fma);
                 }
             },
         )
