@@ -1,0 +1,1 @@
+//! GP hyperparameter fitting (placeholder: being written).
