@@ -25,3 +25,32 @@ bench-core:
 check:
     cargo fmt --all --check
     cargo clippy --release --workspace --all-targets
+
+# --- Simulation experiments (Section VI-A); each writes results/<name>/ and figures/ ---
+
+# Table tb:sim_fim_acc.
+accuracy *ARGS:
+    cargo run --release -p fif-experiments --bin accuracy -- --config experiments/config/accuracy.toml {{ARGS}}
+
+# Table tb:sim_complexity.
+timing *ARGS:
+    cargo run --release -p fif-experiments --bin timing -- --config experiments/config/timing.toml {{ARGS}}
+
+# Figs. sim_orient_boxplot and sim_viz.
+optimal-views *ARGS:
+    cargo run --release -p fif-experiments --bin optimal_views -- --config experiments/config/optimal_views.toml {{ARGS}}
+
+# Fig. cont_motion_info and the smoothness numbers.
+smoothness *ARGS:
+    cargo run --release -p fif-experiments --bin smoothness -- --config experiments/config/smoothness.toml {{ARGS}}
+
+# Figs. sigmoid_vis, quad_approx_eg, sim_quad_vis, 1st_order_poly, visibility_fits.
+visibility-models *ARGS:
+    cargo run --release -p fif-experiments --bin visibility_models -- --config experiments/config/visibility_models.toml {{ARGS}}
+
+# Regenerate results/README.md from the summaries.
+results-page:
+    cargo run --release -p fif-experiments --bin results_page
+
+# Every simulation experiment, then the results page (pass --quick for the CI-sized run).
+sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (optimal-views ARGS) (smoothness ARGS) (visibility-models ARGS) results-page

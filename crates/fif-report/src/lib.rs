@@ -1,1 +1,50 @@
-//! Reporting (being written).
+//! # fif-report: result tables and figures
+//!
+//! The only crate that depends on polars and plotters (both are heavy to compile; nothing else
+//! waits for them).
+//! - [`table`]: named columns -> a polars `DataFrame`, written atomically as CSV and Parquet,
+//!   read back, and rendered as Markdown (tables in the results page are generated from data,
+//!   never typed in).
+//! - [`figure`]: line charts, box plots, quiver (top-view arrow) plots and cumulative histograms,
+//!   each written as PNG and SVG with a bundled font (no system fonts needed).
+//! - [`provenance`]: the `run.json` beside every result: config, seed, git revision, machine.
+
+pub mod figure;
+pub mod provenance;
+pub mod table;
+
+pub use figure::{Arrow, Series, box_plot, cumulative, line_chart, quiver_plot};
+pub use provenance::RunInfo;
+pub use table::Table;
+
+/// Errors of the reporting crate, naming the file concerned.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// polars failed.
+    #[error("{path}: table error: {why}")]
+    Table {
+        /// The file.
+        path: String,
+        /// polars' message.
+        why: String,
+    },
+    /// plotters failed (no file is left behind).
+    #[error("{path}: figure error: {why}")]
+    Figure {
+        /// The file.
+        path: String,
+        /// plotters' message.
+        why: String,
+    },
+    /// File system.
+    #[error("{path}: {why}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS message.
+        why: String,
+    },
+}
+
+/// Short alias.
+pub type Result<T> = std::result::Result<T, ReportError>;

@@ -5,12 +5,15 @@
 //! `fif-core`.
 //!
 //! - [`landmarks`]: uniform box (the paper's 1000 landmarks in 10 x 10 x 5 m).
-//! - [`poses`]: uniform positions with uniform random rotations.
+//! - [`layouts`]: walls, a square pillar, a cluster (the field visualisations).
+//! - [`poses`]: uniform positions with uniform random rotations; optical-axis grids; straight
+//!   and pure-rotation trajectories.
 //! - [`threshold`]: the random "just localizable" landmark sets of Sec. V-B.
 //! - [`files`]: the landmark and pose CSV files of the `fif` CLI.
 
 pub mod files;
 pub mod landmarks;
+pub mod layouts;
 pub mod poses;
 pub mod threshold;
 
@@ -19,7 +22,11 @@ pub use landmarks::{
     PAPER_FIELD_MAX, PAPER_FIELD_MIN, PAPER_LANDMARK_MAX, PAPER_LANDMARK_MIN, PAPER_RESOLUTION,
     paper_landmarks, uniform_box,
 };
-pub use poses::{random_poses, uniform_rotation};
+pub use layouts::{LAYOUT_NAMES, named_layout};
+pub use poses::{
+    lat_lon_axes, pure_rotation, random_poses, rotation_for_axis, sphere_axes, straight_line,
+    uniform_rotation,
+};
 pub use threshold::threshold_landmark_sets;
 
 /// The seeded generator used everywhere.

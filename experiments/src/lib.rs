@@ -1,0 +1,239 @@
+//! Shared pieces of the experiment binaries: map names in the paper's notation, configs,
+//! statistics, output locations and progress.
+//!
+//! Every binary takes `--config FILE` (TOML; defaults are the paper's protocol), `--quick` (a
+//! small run for CI), `--out DIR` (default `results/<experiment>`) and `--figures DIR` (default
+//! `figures/`). Each run writes its raw data and `summary.csv` (CSV + Parquet) and `run.json`
+//! (config, seed, git revision, machine) under `--out`, and PNG + SVG figures under `--figures`.
+
+use std::path::PathBuf;
+use std::str::FromStr;
+
+use fif_core::field::BuildOptions;
+use fif_core::{
+    AllLandmarks, FactorKind, Field, GpVisibility, Lattice, ModelSpec, PinholeCamera, Point3,
+    VisibilityModel,
+};
+use serde::de::DeserializeOwned;
+
+/// The command-line arguments every experiment takes.
+#[derive(clap::Parser, Debug, Clone)]
+pub struct CommonArgs {
+    /// TOML config (default: the paper's protocol).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Small run for CI (fewer poses, maps and repetitions).
+    #[arg(long)]
+    pub quick: bool,
+    /// Results folder (default: results/<experiment>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Figures folder.
+    #[arg(long, default_value = "figures")]
+    pub figures: PathBuf,
+}
+
+impl CommonArgs {
+    /// The results folder of `experiment`.
+    pub fn out_dir(&self, experiment: &str) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("results").join(experiment))
+    }
+}
+
+/// Reads a TOML config, or the default; errors name the file.
+pub fn load_config<T: DeserializeOwned + Default>(
+    path: Option<&std::path::Path>,
+) -> Result<T, String> {
+    match path {
+        None => Ok(T::default()),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
+        }
+    }
+}
+
+/// A map in the paper's notation `V-M-x`: `PC`, `Q-I-0.5`, `Q-T-0.8`, `G-I-70`, `G-T-30`, and
+/// our polynomial `P-I-8` / `P-T-8`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapName {
+    /// As written.
+    pub label: String,
+    /// The model it denotes.
+    pub spec: ModelSpec,
+}
+
+impl FromStr for MapName {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || {
+            format!(
+                "map '{s}': expected PC, Q-I-<v_alpha>, Q-T-<v_alpha>, G-I-<N_s>, G-T-<N_s>, P-I-<order> or P-T-<order>"
+            )
+        };
+        if s == "PC" {
+            return Ok(Self {
+                label: s.into(),
+                spec: ModelSpec::PointCloud,
+            });
+        }
+        let parts: Vec<&str> = s.splitn(3, '-').collect();
+        if parts.len() != 3 {
+            return Err(bad());
+        }
+        let kind = match parts[1] {
+            "I" => "",
+            "T" => "-trace",
+            _ => return Err(bad()),
+        };
+        let family = match parts[0] {
+            "Q" => "quad",
+            "G" => "gp",
+            "P" => "poly",
+            _ => return Err(bad()),
+        };
+        let spec: ModelSpec = format!("{family}{kind}:{}", parts[2])
+            .parse()
+            .map_err(|e| format!("map '{s}': {e}"))?;
+        Ok(Self {
+            label: s.into(),
+            spec,
+        })
+    }
+}
+
+impl MapName {
+    /// The visibility model (None for PC), with the paper's camera and the shipped GP files.
+    pub fn model(&self) -> Result<Option<VisibilityModel>, String> {
+        self.spec
+            .visibility(&PinholeCamera::default(), None)
+            .map_err(|e| format!("{}: {e}", self.label))
+    }
+
+    /// Information or trace (None for PC).
+    pub fn kind(&self) -> Option<FactorKind> {
+        self.spec.kind()
+    }
+
+    /// Builds this map's field over `lattice` (errors for PC).
+    pub fn build(&self, lattice: Lattice, landmarks: &[Point3]) -> Result<Field, String> {
+        let model = self
+            .model()?
+            .ok_or_else(|| format!("{}: the point cloud has no field", self.label))?;
+        let kind = self.kind().expect("a field map has a kind");
+        Field::build(
+            model,
+            kind,
+            lattice,
+            landmarks,
+            &AllLandmarks,
+            BuildOptions::default(),
+        )
+        .map_err(|e| format!("{}: {e}", self.label))
+    }
+}
+
+/// The paper's simulation lattice: 9 x 9 x 4 m at 0.5 m.
+pub fn paper_lattice() -> Lattice {
+    Lattice::new(
+        fif_sim::PAPER_FIELD_MIN,
+        fif_sim::PAPER_FIELD_MAX,
+        fif_sim::PAPER_RESOLUTION,
+    )
+    .expect("the paper's box is valid")
+}
+
+/// The pose box: 0.8x the field range (the original protocol).
+pub fn paper_pose_box() -> ([f64; 3], [f64; 3]) {
+    (
+        fif_sim::PAPER_FIELD_MIN.map(|v| 0.8 * v),
+        fif_sim::PAPER_FIELD_MAX.map(|v| 0.8 * v),
+    )
+}
+
+/// The shipped GP file's source line for `n` (for the results page).
+pub fn gp_source(n: usize) -> String {
+    GpVisibility::shipped(n)
+        .ok()
+        .and_then(|g| g.params().source.clone())
+        .unwrap_or_default()
+}
+
+/// Sorted copy.
+pub fn sorted(v: &[f64]) -> Vec<f64> {
+    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    s.sort_by(f64::total_cmp);
+    s
+}
+
+/// Linear-interpolation quantile of sorted data (`q` in [0, 1]); NaN when empty.
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let x = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let (i, f) = (x.floor() as usize, x - x.floor());
+    if i + 1 < sorted.len() {
+        sorted[i] * (1.0 - f) + sorted[i + 1] * f
+    } else {
+        sorted[i]
+    }
+}
+
+/// Median, p25, p75 of `v`.
+pub fn median_iqr(v: &[f64]) -> (f64, f64, f64) {
+    let s = sorted(v);
+    (quantile(&s, 0.5), quantile(&s, 0.25), quantile(&s, 0.75))
+}
+
+/// A progress bar (drawn only on a terminal).
+pub fn progress(total: usize, what: &str) -> indicatif::ProgressBar {
+    let pb = indicatif::ProgressBar::new(total as u64);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{msg:>14} [{bar:36}] {pos}/{len} ({eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    pb.set_message(what.to_string());
+    pb
+}
+
+/// Runs `main`, printing one error line and exiting 2 on failure.
+pub fn run(main: impl FnOnce() -> Result<(), String>) -> std::process::ExitCode {
+    match main() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_map_names_parse() {
+        assert_eq!(
+            "G-I-70".parse::<MapName>().unwrap().spec.to_string(),
+            "gp:70"
+        );
+        assert_eq!(
+            "Q-T-0.5".parse::<MapName>().unwrap().spec.to_string(),
+            "quad-trace:0.5"
+        );
+        assert_eq!(
+            "P-I-8".parse::<MapName>().unwrap().spec.to_string(),
+            "poly:8"
+        );
+        assert_eq!("PC".parse::<MapName>().unwrap().spec, ModelSpec::PointCloud);
+        assert!("G-X-70".parse::<MapName>().is_err());
+        assert!("H-I-3".parse::<MapName>().is_err());
+        let s = sorted(&[3.0, 1.0, 2.0, f64::NAN]);
+        assert_eq!(quantile(&s, 0.5), 2.0);
+        assert_eq!(median_iqr(&[1.0, 2.0, 3.0, 4.0, 5.0]), (3.0, 2.0, 4.0));
+    }
+}

@@ -1,0 +1,110 @@
+//! Every experiment runs end to end with `--quick` and writes its summary, run record and figures;
+//! the results page is generated from them and states a verdict per claim.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn run(bin: &str, args: &[&str]) {
+    let out = Command::new(bin).args(args).output().expect("runs");
+    assert!(
+        out.status.success(),
+        "{bin} {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn exists(p: &Path) {
+    assert!(p.exists(), "{} missing", p.display());
+}
+
+#[test]
+fn quick_experiments_write_results_figures_and_the_page() {
+    let root = std::env::temp_dir().join(format!("fif-exp-quick-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let (res, fig) = (root.join("results"), root.join("figures"));
+    let bins: [(&str, &str); 5] = [
+        (env!("CARGO_BIN_EXE_accuracy"), "accuracy"),
+        (env!("CARGO_BIN_EXE_timing"), "timing"),
+        (env!("CARGO_BIN_EXE_optimal_views"), "optimal_views"),
+        (env!("CARGO_BIN_EXE_smoothness"), "smoothness"),
+        (env!("CARGO_BIN_EXE_visibility_models"), "visibility_models"),
+    ];
+    for (bin, name) in bins {
+        let out: PathBuf = res.join(name);
+        run(
+            bin,
+            &[
+                "--quick",
+                "--out",
+                out.to_str().unwrap(),
+                "--figures",
+                fig.to_str().unwrap(),
+            ],
+        );
+        exists(&out.join("summary.csv"));
+        exists(&out.join("summary.parquet"));
+        exists(&out.join("run.json"));
+    }
+    for f in [
+        "sim_orient_boxplot_det.png",
+        "sim_viz_two_walls_trace_PC.svg",
+        "cont_motion_info_rotation_det.png",
+        "sigmoid_vis.png",
+        "visibility_fits.svg",
+    ] {
+        exists(&fig.join(f));
+    }
+    run(
+        env!("CARGO_BIN_EXE_results_page"),
+        &["--results", res.to_str().unwrap()],
+    );
+    let page = std::fs::read_to_string(res.join("README.md")).unwrap();
+    for section in [
+        "tb:sim_fim_acc",
+        "tb:sim_complexity",
+        "sim_orient_boxplot",
+        "cont_motion_info",
+        "reproduced",
+    ] {
+        assert!(page.contains(section), "page lacks {section}");
+    }
+    let run_json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(res.join("accuracy/run.json")).unwrap())
+            .unwrap();
+    assert_eq!(run_json["quick"], true);
+    assert!(run_json["config"]["maps"].is_array());
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn a_bad_config_is_one_clear_error() {
+    let dir = std::env::temp_dir().join(format!("fif-exp-badcfg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = dir.join("bad.toml");
+    std::fs::write(&cfg, "poses = \"many\"\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_accuracy"))
+        .args([
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml") && err.contains("poses"), "{err}");
+    let cfg2 = dir.join("bad2.toml");
+    std::fs::write(&cfg2, "maps = [\"G-X-70\"]\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_accuracy"))
+        .args([
+            "--config",
+            cfg2.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("G-X-70"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
