@@ -54,3 +54,7 @@ results-page:
 
 # Every simulation experiment, then the results page (pass --quick for the CI-sized run).
 sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (optimal-views ARGS) (smoothness ARGS) (visibility-models ARGS) results-page
+
+# Fit the GP hyperparameters for every shipped N_s and overwrite crates/fif-core/data/gp/ (the command that made them).
+fit-gp:
+    for n in 30 50 70 100 120 150; do cargo run --release --bin fif -- fit-gp --samples $n --landmarks 1000 --seed 0 --out crates/fif-core/data/gp/gp_$n.json; done

@@ -361,6 +361,64 @@ pub fn gp_params(a: GpParamsArgs) -> CliResult<()> {
     Ok(())
 }
 
+/// `fif fit-gp`.
+#[derive(Args, Debug)]
+pub struct FitGpArgs {
+    /// N_s, the number of golden-spiral sample axes.
+    #[arg(long)]
+    pub samples: usize,
+    /// Random training landmarks.
+    #[arg(long, default_value_t = 1000)]
+    pub landmarks: usize,
+    /// Seed of the landmark directions.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Sigmoid steepness k_s.
+    #[arg(long, default_value_t = 15.0)]
+    pub k_s: f64,
+    /// Half the horizontal FoV (deg).
+    #[arg(long, default_value_t = 45.0)]
+    pub hfov_deg: f64,
+    /// Output parameter file (JSON).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn fit_gp(a: FitGpArgs) -> CliResult<()> {
+    let config = fif_gp::FitConfig {
+        n_samples: a.samples,
+        n_landmarks: a.landmarks,
+        seed: a.seed,
+        k_s: a.k_s,
+        hfov_deg: a.hfov_deg,
+        ..Default::default()
+    };
+    let pb = progress(a.landmarks as u64, "fitting");
+    let cb = |done: usize, _total: usize| pb.set_position(done as u64);
+    let t0 = Instant::now();
+    let report = fif_gp::fit(&config, Some(&cb)).map_err(|e| e.to_string())?;
+    pb.finish_and_clear();
+    fif_gp::write_params(&a.out, &report.params).map_err(|e| e.to_string())?;
+    println!(
+        "N_s {}: length scale {:.4} (p25 {:.4}, p75 {:.4}), variance {:.4} (p25 {:.4}, p75 {:.4}) over {} landmarks (seed {}), {} jittered, {} at a search bound, max |grad| {:.1e}, {:.1} s -> {}",
+        a.samples,
+        report.params.length_scale,
+        report.length_scale_p25,
+        report.length_scale_p75,
+        report.params.variance,
+        report.variance_p25,
+        report.variance_p75,
+        report.n_landmarks,
+        a.seed,
+        report.n_jittered,
+        report.n_at_bound,
+        report.max_grad_norm,
+        t0.elapsed().as_secs_f64(),
+        shown(&a.out)
+    );
+    Ok(())
+}
+
 /// `fif demo`.
 #[derive(Args, Debug)]
 pub struct DemoArgs {

@@ -35,6 +35,8 @@ enum Command {
     Threshold(commands::ThresholdArgs),
     /// Print the shipped GP hyperparameter file for N_s.
     GpParams(commands::GpParamsArgs),
+    /// Fit the GP hyperparameters (marginal likelihood, sigmoid visibility) and write the file.
+    FitGp(commands::FitGpArgs),
     /// The small default job: simulate the paper's landmarks, build a field, query it against
     /// the point cloud, print a summary.
     Demo(commands::DemoArgs),
@@ -49,6 +51,7 @@ fn main() -> ExitCode {
         Command::Simulate(c) => commands::simulate(c),
         Command::Threshold(a) => commands::threshold(a),
         Command::GpParams(a) => commands::gp_params(a),
+        Command::FitGp(a) => commands::fit_gp(a),
         Command::Demo(a) => commands::demo(a),
     };
     match result {

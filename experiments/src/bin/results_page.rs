@@ -286,6 +286,40 @@ fn main() -> std::process::ExitCode {
             None => s.push_str("Not run yet (`just smoothness`).\n\n"),
         }
 
+        // GP hyperparameters.
+        s.push_str("## GP hyperparameters (Sec. IV-B; fitted by `fif-gp`, `just fit-gp`)\n\n");
+        s.push_str("Median over 1000 random landmarks of the per-landmark maximum-marginal-likelihood fit (noise fixed at 1e-10, sigmoid k_s = 15, alpha = 45 deg), beside the authors' GPy fits.\n\n| N_s | length scale (ours) | length scale (authors) | variance (ours) | variance (authors) |\n|---|---|---|---|---|\n");
+        const AUTHORS: [(usize, f64, f64); 6] = [
+            (30, 0.646, 0.1031),
+            (50, 0.4813, 0.0776),
+            (70, 0.4515, 0.0740),
+            (100, 0.3892, 0.0587),
+            (120, 0.3654, 0.0538),
+            (150, 0.3480, 0.0508),
+        ];
+        let mut gp_ok = true;
+        for (n, l, v) in AUTHORS {
+            match fif_core::GpParams::shipped(n) {
+                Ok(p) => {
+                    gp_ok &= (p.length_scale - l).abs() <= 0.05 * l;
+                    let _ = writeln!(
+                        s,
+                        "| {n} | {:.4} | {l:.4} | {:.4} | {v:.4} |",
+                        p.length_scale, p.variance
+                    );
+                }
+                Err(e) => {
+                    gp_ok = false;
+                    let _ = writeln!(s, "| {n} | {e} | {l} | - | {v} |");
+                }
+            }
+        }
+        let _ = writeln!(
+            s,
+            "\nRule: every fitted length scale within 5 % of the authors'. {}\n",
+            verdict(gp_ok)
+        );
+
         // Visibility models.
         s.push_str("## Visibility models (Figs. `sigmoid_vis`, `quad_approx_eg`, `sim_quad_vis`, `1st_order_poly`)\n\n");
         match load(dir, "visibility_models") {
