@@ -76,8 +76,9 @@ macro_rules! render_both {
                 why: e.to_string(),
             })?;
         }
-        let png = stem.with_extension("png");
-        let svg = stem.with_extension("svg");
+        // Append (not replace) the extension: stems such as `sim_viz_Q-I-0.5` contain dots.
+        let png = PathBuf::from(format!("{}.png", stem.display()));
+        let svg = PathBuf::from(format!("{}.svg", stem.display()));
         let (tp, ts) = (tmp_of(&png), tmp_of(&svg));
         let fig_err = |p: &Path, why: String| ReportError::Figure {
             path: p.display().to_string(),
@@ -361,9 +362,9 @@ mod tests {
             points: (0..10).map(|i| (i as f64, (i * i) as f64)).collect(),
         }];
         line_chart(&stem, "test", "x (m)", "y", &series).unwrap();
-        let png = std::fs::read(stem.with_extension("png")).unwrap();
+        let png = std::fs::read(dir.join("lines.png")).unwrap();
         assert_eq!(&png[1..4], b"PNG");
-        let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
+        let svg = std::fs::read_to_string(dir.join("lines.svg")).unwrap();
         assert!(svg.contains("<svg") && svg.contains("test"));
         box_plot(
             &dir.join("box"),
@@ -390,6 +391,16 @@ mod tests {
         )
         .unwrap();
         assert!(dir.join("q.svg").exists() && dir.join("box.png").exists());
+        // regression: a dotted stem keeps its dot (it is not an extension)
+        quiver_plot(
+            &dir.join("map_Q-I-0.5"),
+            "q",
+            &[],
+            &[],
+            [-1.0, 1.0, -1.0, 1.0],
+        )
+        .unwrap();
+        assert!(dir.join("map_Q-I-0.5.png").exists() && dir.join("map_Q-I-0.5.svg").exists());
         let c = cumulative(&[0.1, 0.2, 0.3, f64::NAN], 0.4, 4);
         assert_eq!(c[0], (0.0, 0.0));
         assert_eq!(c[4].1, 75.0);

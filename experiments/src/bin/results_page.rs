@@ -234,6 +234,40 @@ fn main() -> std::process::ExitCode {
                     "\nClaim: the GP fields pick optimal views closer to the point cloud's than the quadratic fields (det, smallest eigenvalue). Rule: the best GP median is below the best quadratic median for both. {}\n",
                     verdict(gp_better)
                 );
+                let get = |m: &str, k: &str| {
+                    (0..maps.len())
+                        .find(|&i| maps[i] == m && metrics[i] == k)
+                        .map(|i| med[i])
+                };
+                if let (Some(a), Some(b), Some(c), Some(d), Some(e), Some(g)) = (
+                    get("Q-I-0.8", "det"),
+                    get("Q-I-0.5", "det"),
+                    get("Q-I-0.8", "mineig"),
+                    get("Q-I-0.5", "mineig"),
+                    get("Q-I-0.5", "trace"),
+                    get("Q-I-0.8", "trace"),
+                ) {
+                    let _ = writeln!(
+                        s,
+                        "Claim: v_alpha = 0.8 beats 0.5 with det and the smallest eigenvalue, but 0.5 beats 0.8 with the trace. Rule: the three median comparisons hold. {}\n",
+                        verdict(a < b && c < d && e < g)
+                    );
+                }
+                let gp_series: Vec<(usize, f64)> = [30usize, 50, 70, 100, 120, 150]
+                    .iter()
+                    .filter_map(|n| get(&format!("G-I-{n}"), "det").map(|v| (*n, v)))
+                    .collect();
+                if gp_series.len() >= 3 {
+                    let line: Vec<String> = gp_series
+                        .iter()
+                        .map(|(n, v)| format!("N_s {n}: {}", f(*v)))
+                        .collect();
+                    let _ = writeln!(
+                        s,
+                        "More GP samples, det medians: {}. The paper says the gain saturates around N_s = 70; here it keeps decreasing slowly (our axes are sampled finely, the paper's 10 deg grid floors the error).\n",
+                        line.join(", ")
+                    );
+                }
                 s.push_str(&run_line(dir, "optimal_views"));
                 s.push_str("\n\n");
             }
