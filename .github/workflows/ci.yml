@@ -1,0 +1,24 @@
+name: ci
+on: [push, pull_request]
+jobs:
+  test:
+    runs-on: ubuntu-latest
+    timeout-minutes: 60
+    steps:
+      - uses: actions/checkout@v4
+      - uses: dtolnay/rust-toolchain@stable
+        with:
+          components: rustfmt
+      - uses: actions/setup-python@v5
+        with:
+          python-version: "3.11"
+      - name: tests, default job, quick experiments
+        run: bash .ci/run
+        env:
+          CARGO_TARGET_DIR: ${{ github.workspace }}/target
+      - uses: actions/upload-artifact@v4
+        with:
+          name: figures-and-results
+          path: |
+            figures/
+            results/
