@@ -153,6 +153,68 @@ pub fn paper_pose_box() -> ([f64; 3], [f64; 3]) {
     )
 }
 
+/// Parses map names (the configs' `maps` lists).
+pub fn parse_maps(names: &[String]) -> Result<Vec<MapName>, String> {
+    names.iter().map(|m| m.parse()).collect()
+}
+
+/// The simulation setting most experiments share: the paper's `n` uniform landmarks (seeded), its
+/// lattice, and `n_poses` random poses in 0.8x the field range (seeded).
+#[derive(Debug, Clone)]
+pub struct Setting {
+    /// Landmarks uniform in the paper's 10 x 10 x 5 m box.
+    pub landmarks: Vec<Point3>,
+    /// The 9 x 9 x 4 m lattice at 0.5 m.
+    pub lattice: Lattice,
+    /// Random query poses.
+    pub poses: Vec<fif_core::Pose>,
+}
+
+impl Setting {
+    /// The setting for these counts and seeds.
+    pub fn paper(n_landmarks: usize, landmark_seed: u64, n_poses: usize, pose_seed: u64) -> Self {
+        let landmarks = paper_box_landmarks(n_landmarks, landmark_seed);
+        let (lo, hi) = paper_pose_box();
+        Self {
+            landmarks,
+            lattice: paper_lattice(),
+            poses: fif_sim::random_poses(n_poses, lo, hi, pose_seed),
+        }
+    }
+}
+
+/// The exact point-cloud map of `landmarks` (the paper's camera, all landmarks admitted).
+pub fn point_cloud(landmarks: &[Point3]) -> Result<fif_core::PointCloudMap, String> {
+    fif_core::PointCloudMap::new(
+        landmarks.to_vec(),
+        PinholeCamera::default(),
+        AllLandmarks,
+        1.0,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// The paper's box with `n` uniform landmarks (seeded).
+pub fn paper_box_landmarks(n: usize, seed: u64) -> Vec<Point3> {
+    fif_sim::uniform_box(
+        n,
+        fif_sim::PAPER_LANDMARK_MIN,
+        fif_sim::PAPER_LANDMARK_MAX,
+        seed,
+    )
+}
+
+/// Writes `summary` as `out/summary.{csv,parquet}` and prints it as Markdown.
+pub fn write_summary(
+    summary: &mut fif_report::Table,
+    out: &std::path::Path,
+    digits: usize,
+) -> Result<(), String> {
+    summary.write(out, "summary").map_err(|e| e.to_string())?;
+    println!("{}", summary.to_markdown(digits));
+    Ok(())
+}
+
 /// The shipped GP file's source line for `n` (for the results page).
 pub fn gp_source(n: usize) -> String {
     GpVisibility::shipped(n)

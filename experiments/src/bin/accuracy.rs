@@ -8,10 +8,8 @@ use std::time::Instant;
 
 use clap::Parser;
 use fif_core::map::SampledAt;
-use fif_core::{AllLandmarks, InformationMap, PinholeCamera, PointCloudMap, QueryAt};
-use fif_experiments::{
-    CommonArgs, MapName, load_config, median_iqr, paper_lattice, paper_pose_box, progress, run,
-};
+use fif_core::{InformationMap, QueryAt};
+use fif_experiments::{CommonArgs, load_config, median_iqr, progress, run};
 use fif_report::table::Values;
 use fif_report::{RunInfo, Table};
 use serde::{Deserialize, Serialize};
@@ -65,27 +63,18 @@ fn main() -> std::process::ExitCode {
         let t0 = Instant::now();
         let info = RunInfo::start("accuracy", &cfg, cfg.landmark_seed, args.quick);
         let out = args.out_dir("accuracy");
-        let maps: Vec<MapName> = cfg
-            .maps
-            .iter()
-            .map(|m| m.parse())
-            .collect::<Result<_, _>>()?;
-        let landmarks = fif_sim::uniform_box(
+        let maps = fif_experiments::parse_maps(&cfg.maps)?;
+        let fif_experiments::Setting {
+            landmarks,
+            lattice,
+            poses,
+        } = fif_experiments::Setting::paper(
             cfg.landmarks,
-            fif_sim::PAPER_LANDMARK_MIN,
-            fif_sim::PAPER_LANDMARK_MAX,
             cfg.landmark_seed,
+            cfg.poses,
+            cfg.pose_seed,
         );
-        let (lo, hi) = paper_pose_box();
-        let poses = fif_sim::random_poses(cfg.poses, lo, hi, cfg.pose_seed);
-        let lattice = paper_lattice();
-        let pc = PointCloudMap::new(
-            landmarks.clone(),
-            PinholeCamera::default(),
-            AllLandmarks,
-            1.0,
-        )
-        .map_err(|e| e.to_string())?;
+        let pc = fif_experiments::point_cloud(&landmarks)?;
         let pc_near = SampledAt {
             map: &pc,
             lattice,

@@ -13,9 +13,7 @@ use std::time::Instant;
 
 use clap::Parser;
 use fif_core::map::SampledAt;
-use fif_core::{
-    AllLandmarks, InformationMap, Metric, PinholeCamera, PointCloudMap, Pose, QueryAt, Vector3,
-};
+use fif_core::{InformationMap, Metric, Pose, QueryAt, Vector3};
 use fif_experiments::{
     CommonArgs, MapName, load_config, median_iqr, paper_lattice, paper_pose_box, progress, run,
 };
@@ -142,17 +140,8 @@ fn main() -> std::process::ExitCode {
         let out = args.out_dir("optimal_views");
         let coarse = fif_sim::sphere_axes(cfg.coarse_axes.max(8));
         let lattice = paper_lattice();
-        let maps: Vec<MapName> = cfg
-            .maps
-            .iter()
-            .map(|m| m.parse())
-            .collect::<Result<_, _>>()?;
-        let landmarks = fif_sim::uniform_box(
-            cfg.landmarks,
-            fif_sim::PAPER_LANDMARK_MIN,
-            fif_sim::PAPER_LANDMARK_MAX,
-            cfg.landmark_seed,
-        );
+        let maps = fif_experiments::parse_maps(&cfg.maps)?;
+        let landmarks = fif_experiments::paper_box_landmarks(cfg.landmarks, cfg.landmark_seed);
         let (lo, hi) = paper_pose_box();
         let positions: Vec<Vector3> =
             fif_sim::random_poses(cfg.positions, lo, hi, cfg.position_seed)
@@ -160,13 +149,7 @@ fn main() -> std::process::ExitCode {
                 .map(|p| lattice.nearest(&p.translation).map(|i| lattice.point(i)))
                 .collect::<Result<_, _>>()
                 .map_err(|e| e.to_string())?;
-        let pc = PointCloudMap::new(
-            landmarks.clone(),
-            PinholeCamera::default(),
-            AllLandmarks,
-            1.0,
-        )
-        .map_err(|e| e.to_string())?;
+        let pc = fif_experiments::point_cloud(&landmarks)?;
         let pb = progress(maps.len() + 1, "optimal views");
         // PC reference axes per position and metric.
         let pc_best: Vec<[Vector3; 3]> = positions
@@ -249,8 +232,7 @@ fn main() -> std::process::ExitCode {
             let lm = fif_sim::named_layout(layout, cfg.layout_landmarks, cfg.landmark_seed)
                 .ok_or_else(|| format!("unknown layout {layout}"))?;
             let top: Vec<(f64, f64)> = lm.iter().map(|p| (p.x, p.y)).collect();
-            let pc_l = PointCloudMap::new(lm.clone(), PinholeCamera::default(), AllLandmarks, 1.0)
-                .map_err(|e| e.to_string())?;
+            let pc_l = fif_experiments::point_cloud(&lm)?;
             for name in &cfg.layout_maps {
                 let m: MapName = name.parse()?;
                 let field = if m.label == "PC" {

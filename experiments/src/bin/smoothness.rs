@@ -8,8 +8,8 @@
 use std::time::Instant;
 
 use clap::Parser;
-use fif_core::{AllLandmarks, Metric, PinholeCamera, PointCloudMap, Pose, QueryAt, Vector3};
-use fif_experiments::{CommonArgs, MapName, load_config, paper_lattice, run};
+use fif_core::{Metric, Pose, QueryAt, Vector3};
+use fif_experiments::{CommonArgs, load_config, paper_lattice, run};
 use fif_report::table::Values;
 use fif_report::{RunInfo, Series, Table, line_chart};
 use serde::{Deserialize, Serialize};
@@ -86,12 +86,7 @@ fn main() -> std::process::ExitCode {
         let out = args.out_dir("smoothness");
         let fe = |e: fif_report::ReportError| e.to_string();
         let lattice = paper_lattice();
-        let landmarks = fif_sim::uniform_box(
-            cfg.landmarks,
-            fif_sim::PAPER_LANDMARK_MIN,
-            fif_sim::PAPER_LANDMARK_MAX,
-            cfg.landmark_seed,
-        );
+        let landmarks = fif_experiments::paper_box_landmarks(cfg.landmarks, cfg.landmark_seed);
         let rotation = fif_sim::pure_rotation(
             Vector3::new(0.1, 0.2, 0.3),
             cfg.rotation_step_deg,
@@ -112,18 +107,8 @@ fn main() -> std::process::ExitCode {
                 &translation,
             ),
         ];
-        let pc = PointCloudMap::new(
-            landmarks.clone(),
-            PinholeCamera::default(),
-            AllLandmarks,
-            1.0,
-        )
-        .map_err(|e| e.to_string())?;
-        let maps: Vec<MapName> = cfg
-            .maps
-            .iter()
-            .map(|m| m.parse())
-            .collect::<Result<_, _>>()?;
+        let pc = fif_experiments::point_cloud(&landmarks)?;
+        let maps = fif_experiments::parse_maps(&cfg.maps)?;
         let metrics: Vec<Metric> = cfg
             .metrics
             .iter()

@@ -7,13 +7,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use clap::Parser;
-use fif_core::{
-    AllLandmarks, FactorKind, InformationMap, Metric, PinholeCamera, PointCloudMap, Pose, QueryAt,
-};
-use fif_experiments::{
-    CommonArgs, MapName, load_config, paper_lattice, paper_pose_box, progress, quantile, run,
-    sorted,
-};
+use fif_core::{FactorKind, InformationMap, Metric, Pose, QueryAt};
+use fif_experiments::{CommonArgs, load_config, progress, quantile, run, sorted};
 use fif_report::table::{Values, format_number};
 use fif_report::{RunInfo, Table};
 use serde::{Deserialize, Serialize};
@@ -137,29 +132,20 @@ fn main() -> std::process::ExitCode {
         let t0 = Instant::now();
         let info = RunInfo::start("timing", &cfg, cfg.landmark_seed, args.quick);
         let out = args.out_dir("timing");
-        let maps: Vec<MapName> = cfg
-            .maps
-            .iter()
-            .map(|m| m.parse())
-            .collect::<Result<_, _>>()?;
-        let landmarks = fif_sim::uniform_box(
+        let maps = fif_experiments::parse_maps(&cfg.maps)?;
+        let fif_experiments::Setting {
+            landmarks,
+            lattice,
+            poses,
+        } = fif_experiments::Setting::paper(
             cfg.landmarks,
-            fif_sim::PAPER_LANDMARK_MIN,
-            fif_sim::PAPER_LANDMARK_MAX,
             cfg.landmark_seed,
+            cfg.poses,
+            cfg.pose_seed,
         );
-        let (lo, hi) = paper_pose_box();
-        let poses = fif_sim::random_poses(cfg.poses, lo, hi, cfg.pose_seed);
-        let lattice = paper_lattice();
         let reps = cfg.repetitions.max(1);
         let mut rows = Rows::default();
-        let pc = PointCloudMap::new(
-            landmarks.clone(),
-            PinholeCamera::default(),
-            AllLandmarks,
-            1.0,
-        )
-        .map_err(|e| e.to_string())?;
+        let pc = fif_experiments::point_cloud(&landmarks)?;
         let pc_bytes = (landmarks.len() * 3 * 8) as f64;
         rows.push(
             "PC",
