@@ -52,7 +52,8 @@ visibility-models *ARGS:
 results-page:
     cargo run --release -p fif-experiments --bin results_page
 
-# Every simulation experiment, then the results page (pass --quick for the CI-sized run).
+# Every simulation experiment, then the results page. `--quick` gives the CI-sized run: it overwrites
+# results/ and figures/ with CI-sized output (`git checkout results figures` restores the committed full runs).
 sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (optimal-views ARGS) (smoothness ARGS) (visibility-models ARGS) results-page
 
 # Fit the GP hyperparameters for every shipped N_s and overwrite crates/fif-core/data/gp/ (the command that made them).
