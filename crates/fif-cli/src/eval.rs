@@ -108,14 +108,19 @@ pub fn eval(a: EvalArgs) -> CliResult<()> {
             At::Trilinear => QueryAt::Trilinear,
         };
         let field = AnyField::load(path).map_err(|e| e.to_string())?;
-        let check_model = |name: String| -> CliResult<()> {
+        // With --model, the field must hold exactly that model and factor kind.
+        let check_model = |name: String, kind: fif_core::FactorKind| -> CliResult<()> {
             if let Some(m) = &a.model {
                 let spec: ModelSpec = m.parse().map_err(|e| format!("--model: {e}"))?;
                 let want = spec.to_string();
-                let fam = want.replace("-trace", "");
-                if !fam.starts_with(name.split(':').next().unwrap_or("")) {
+                if want.replace("-trace", "") != name || spec.kind() != Some(kind) {
+                    let have = if kind == fif_core::FactorKind::Trace {
+                        name.replacen(':', "-trace:", 1)
+                    } else {
+                        name
+                    };
                     return Err(format!(
-                        "--model {want} does not match the field's model {name} in {}",
+                        "--model {want} does not match the field's model {have} in {}",
                         shown(path)
                     ));
                 }
@@ -124,11 +129,11 @@ pub fn eval(a: EvalArgs) -> CliResult<()> {
         };
         return match &field {
             AnyField::F64(f) => {
-                check_model(fif_core::VisibilityApprox::name(f.model()))?;
+                check_model(fif_core::VisibilityApprox::name(f.model()), f.kind())?;
                 write_rows(&a.out, &f.at(at), &poses)
             }
             AnyField::F32(f) => {
-                check_model(fif_core::VisibilityApprox::name(f.model()))?;
+                check_model(fif_core::VisibilityApprox::name(f.model()), f.kind())?;
                 write_rows(&a.out, &f.at(at), &poses)
             }
         };

@@ -495,6 +495,64 @@ fn error_field_file_of_another_version() {
 }
 
 #[test]
+fn error_model_does_not_match_the_field() {
+    let d = Dir::new("e12");
+    let (lm, poses) = inputs(&d, 20);
+    let field = d.path("f.fif");
+    assert!(
+        fif(&[
+            "build",
+            "--landmarks",
+            s(&lm),
+            "--model",
+            "gp-trace:30",
+            "--min",
+            "0,0,0",
+            "--max",
+            "1,1,1",
+            "--res",
+            "1",
+            "--out",
+            s(&field)
+        ])
+        .0
+    );
+    let out = d.path("o.csv");
+    for wrong in ["gp:30", "gp-trace:50", "quad-trace:0.5"] {
+        fails(
+            &[
+                "eval",
+                "--poses",
+                s(&poses),
+                "--field",
+                s(&field),
+                "--model",
+                wrong,
+                "--out",
+                s(&out),
+            ],
+            &["f.fif", "gp-trace:30", wrong],
+            &out,
+        );
+    }
+    let poses_in = d.file("p.csv", "tx,ty,tz,qw,qx,qy,qz\n0.5,0.5,0.5,1,0,0,0\n");
+    assert!(
+        fif(&[
+            "eval",
+            "--poses",
+            s(&poses_in),
+            "--field",
+            s(&field),
+            "--model",
+            "gp-trace:30",
+            "--out",
+            s(&out)
+        ])
+        .0
+    );
+}
+
+#[test]
 fn error_missing_file() {
     let d = Dir::new("e9");
     let (_, poses) = inputs(&d, 10);
