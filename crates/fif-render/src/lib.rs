@@ -1,0 +1,305 @@
+//! Deterministic CPU ray-cast renderer for [`fif_scene::Scene`]s.
+//!
+//! Produces an RGB8 image and a depth map (metres along the optical axis). Conventions:
+//! camera frame x right, y down, z along the optical axis; the pose is `T_wc`
+//! (camera-to-world), `p_w = R_wc * p_c + t_wc`; pixel `(u, v)` has its centre at
+//! `(u + 0.5, v + 0.5)`.
+
+use std::path::Path;
+
+use fif_scene::{Scene, Vec3};
+use nalgebra::{Matrix3, Rotation3};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Pinhole intrinsics (pixels).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PinholeCamera {
+    /// Focal length along x.
+    pub fx: f64,
+    /// Focal length along y.
+    pub fy: f64,
+    /// Principal point x.
+    pub cx: f64,
+    /// Principal point y.
+    pub cy: f64,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+}
+
+impl Default for PinholeCamera {
+    /// `fx = fy = 320`, `cx = 320`, `cy = 240`, 640 x 480.
+    fn default() -> Self {
+        Self {
+            fx: 320.0,
+            fy: 320.0,
+            cx: 320.0,
+            cy: 240.0,
+            width: 640,
+            height: 480,
+        }
+    }
+}
+
+impl PinholeCamera {
+    /// Camera-frame ray direction (with `z = 1`) through image point `(x, y)` (pixels,
+    /// continuous coordinates: pixel `(u, v)` centre is `(u + 0.5, v + 0.5)`).
+    pub fn ray_dir(&self, x: f64, y: f64) -> Vec3 {
+        Vec3::new((x - self.cx) / self.fx, (y - self.cy) / self.fy, 1.0)
+    }
+
+    /// Projection of a camera-frame point to continuous pixel coordinates (`None` behind the camera).
+    pub fn project(&self, p_c: &Vec3) -> Option<(f64, f64)> {
+        (p_c.z > 0.0).then(|| {
+            (
+                self.fx * p_c.x / p_c.z + self.cx,
+                self.fy * p_c.y / p_c.z + self.cy,
+            )
+        })
+    }
+}
+
+/// Camera pose `T_wc` (camera-to-world).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Rotation camera-to-world (columns: camera x, y, z axes in world coordinates).
+    pub r_wc: Rotation3<f64>,
+    /// Camera centre in world coordinates.
+    pub t_wc: Vec3,
+}
+
+impl Pose {
+    /// Pose from rotation and translation.
+    pub fn new(r_wc: Rotation3<f64>, t_wc: Vec3) -> Self {
+        Self { r_wc, t_wc }
+    }
+
+    /// Camera at `eye` looking at `target`, with image "up" (`-y_c`) as close as possible to
+    /// `up` (world). Panics-free: if `target - eye` is parallel to `up`, another up is used.
+    pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Self {
+        let z = (target - eye).normalize();
+        let mut x = z.cross(&up);
+        if x.norm() < 1e-9 {
+            x = z.cross(&Vec3::x());
+            if x.norm() < 1e-9 {
+                x = z.cross(&Vec3::y());
+            }
+        }
+        let x = x.normalize();
+        let y = z.cross(&x);
+        let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
+        Self { r_wc: r, t_wc: eye }
+    }
+
+    /// Map a camera-frame point to the world frame.
+    pub fn transform_point(&self, p_c: &Vec3) -> Vec3 {
+        self.r_wc * p_c + self.t_wc
+    }
+
+    /// Map a world point to the camera frame.
+    pub fn inverse_transform_point(&self, p_w: &Vec3) -> Vec3 {
+        self.r_wc.inverse() * (p_w - self.t_wc)
+    }
+}
+
+/// Rendering options.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RenderOptions {
+    /// Supersampling factor `n`: `n x n` stratified samples per pixel, colours averaged
+    /// (depth always comes from the pixel-centre ray). `0` is treated as `1`.
+    pub supersample: u32,
+    /// Direction towards the light (world, need not be normalised).
+    pub light_dir: [f64; 3],
+    /// Rays are cut at this depth (metres along the optical axis).
+    pub max_depth: f64,
+    /// Colour of pixels with no hit (RGB8).
+    pub background: [u8; 3],
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            supersample: 1,
+            light_dir: [0.3, 0.5, 0.8],
+            max_depth: 1.0e3,
+            background: [0, 0, 0],
+        }
+    }
+}
+
+/// A rendered view.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width (pixels).
+    pub width: u32,
+    /// Height (pixels).
+    pub height: u32,
+    /// Row-major RGB8, `width * height * 3` bytes.
+    pub rgb: Vec<u8>,
+    /// Row-major depth, metres along the optical axis (camera z), `f32::INFINITY` for no hit.
+    pub depth: Vec<f32>,
+}
+
+impl Image {
+    /// RGB of pixel `(u, v)`.
+    pub fn pixel(&self, u: u32, v: u32) -> [u8; 3] {
+        let i = 3 * (v as usize * self.width as usize + u as usize);
+        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    }
+
+    /// Depth of pixel `(u, v)`.
+    pub fn depth_at(&self, u: u32, v: u32) -> f32 {
+        self.depth[v as usize * self.width as usize + u as usize]
+    }
+}
+
+/// Errors from writing images.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// File system error.
+    #[error("i/o error: {0}")]
+    Io(#[from] std::io::Error),
+    /// Encoder error.
+    #[error("image encoding error: {0}")]
+    Image(#[from] image::ImageError),
+    /// The path has no file name.
+    #[error("invalid output path: {0}")]
+    InvalidPath(String),
+}
+
+/// Shade factor: `0.35 + 0.65 * (0.6 |n . l| + 0.4 |n . v|)` for unit normal `n`, unit light
+/// direction `l` and unit direction to the camera `v` (the "camera-facing" term).
+#[inline]
+fn shade(n: &Vec3, l: &Vec3, view: &Vec3) -> f32 {
+    (0.35 + 0.65 * (0.6 * n.dot(l).abs() + 0.4 * n.dot(view).abs())) as f32
+}
+
+/// Render `scene` from `pose` with `camera`. Rows are rendered in parallel (rayon); the
+/// result is deterministic (independent of thread count).
+pub fn render(
+    scene: &Scene,
+    camera: &PinholeCamera,
+    pose: &Pose,
+    options: &RenderOptions,
+) -> Image {
+    let (w, h) = (camera.width as usize, camera.height as usize);
+    let mut rgb = vec![0u8; w * h * 3];
+    let mut depth = vec![f32::INFINITY; w * h];
+    let n = options.supersample.max(1) as usize;
+    let light = Vec3::from(options.light_dir).normalize();
+    let r = pose.r_wc.matrix();
+    let o = pose.t_wc;
+    let max_t = options.max_depth;
+    // Traces a camera-frame direction with z = 1, so the hit parameter t is the depth.
+    let trace = |dc: Vec3| -> Option<(f64, [f32; 3])> {
+        let d = r * dc;
+        let hit = scene.cast_ray(&o, &d, 0.0, max_t)?;
+        let a = scene.albedo(hit.surface, hit.u, hit.v);
+        let s = shade(&hit.normal, &light, &(-d.normalize()));
+        Some((hit.t, [a[0] * s, a[1] * s, a[2] * s]))
+    };
+    let bg = options.background.map(|c| c as f32 / 255.0);
+    rgb.par_chunks_mut(w * 3)
+        .zip(depth.par_chunks_mut(w))
+        .enumerate()
+        .for_each(|(v, (row, drow))| {
+            for u in 0..w {
+                let centre = trace(camera.ray_dir(u as f64 + 0.5, v as f64 + 0.5));
+                drow[u] = centre.map_or(f32::INFINITY, |c| c.0 as f32);
+                let col = if n == 1 {
+                    centre.map_or(bg, |c| c.1)
+                } else {
+                    let mut acc = [0f32; 3];
+                    for j in 0..n {
+                        for i in 0..n {
+                            let x = u as f64 + (i as f64 + 0.5) / n as f64;
+                            let y = v as f64 + (j as f64 + 0.5) / n as f64;
+                            let c = trace(camera.ray_dir(x, y)).map_or(bg, |c| c.1);
+                            for k in 0..3 {
+                                acc[k] += c[k];
+                            }
+                        }
+                    }
+                    acc.map(|a| a / (n * n) as f32)
+                };
+                for k in 0..3 {
+                    row[3 * u + k] = (col[k].clamp(0.0, 1.0) * 255.0).round() as u8;
+                }
+            }
+        });
+    Image {
+        width: camera.width,
+        height: camera.height,
+        rgb,
+        depth,
+    }
+}
+
+/// Write `path` atomically: encode to a temporary file in the same folder, then rename.
+fn write_atomic(
+    path: &Path,
+    f: impl FnOnce(&Path) -> Result<(), RenderError>,
+) -> Result<(), RenderError> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| RenderError::InvalidPath(path.display().to_string()))?;
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    match f(&tmp) {
+        Ok(()) => {
+            std::fs::rename(&tmp, path)?;
+            Ok(())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
+/// Write the RGB image as an 8-bit RGB PNG (atomically).
+pub fn write_png(path: impl AsRef<Path>, img: &Image) -> Result<(), RenderError> {
+    write_atomic(path.as_ref(), |tmp| {
+        image::save_buffer_with_format(
+            tmp,
+            &img.rgb,
+            img.width,
+            img.height,
+            image::ColorType::Rgb8,
+            image::ImageFormat::Png,
+        )?;
+        Ok(())
+    })
+}
+
+/// Depth in millimetres as written by [`write_depth_png`]: `0` for no hit or depth beyond
+/// `max_depth` (metres), otherwise `round(1000 * depth)` clamped to `1..=65535`.
+pub fn depth_to_mm(depth: f32, max_depth: f32) -> u16 {
+    if !depth.is_finite() || depth > max_depth || depth <= 0.0 {
+        0
+    } else {
+        (depth * 1000.0).round().clamp(1.0, 65535.0) as u16
+    }
+}
+
+/// Write the depth map as a 16-bit grayscale PNG in millimetres (0 = no hit / beyond
+/// `max_depth` metres), atomically.
+pub fn write_depth_png(
+    path: impl AsRef<Path>,
+    img: &Image,
+    max_depth: f32,
+) -> Result<(), RenderError> {
+    let buf: image::ImageBuffer<image::Luma<u16>, Vec<u16>> =
+        image::ImageBuffer::from_fn(img.width, img.height, |u, v| {
+            image::Luma([depth_to_mm(img.depth_at(u, v), max_depth)])
+        });
+    write_atomic(path.as_ref(), |tmp| {
+        buf.save_with_format(tmp, image::ImageFormat::Png)?;
+        Ok(())
+    })
+}

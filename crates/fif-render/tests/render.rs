@@ -1,0 +1,189 @@
+//! Integration tests for fif-render.
+#![allow(clippy::unwrap_used)]
+
+use fif_render::{
+    Image, PinholeCamera, Pose, RenderOptions, depth_to_mm, render, write_depth_png, write_png,
+};
+use fif_scene::{Aabb, Scene, SceneBuilder, Vec3};
+
+/// Wall (front face at x = 5) plus a small box left of the view axis (front face at x = 3)
+/// and one above it (front face at x = 4). Camera at the origin looks along +x, z up.
+fn wall_scene() -> (Scene, Pose) {
+    let mut b = SceneBuilder::new();
+    b.add_textured_box(Aabb::new([5.0, -50.0, -50.0], [6.0, 50.0, 50.0]), 1, false);
+    b.add_textured_box(Aabb::new([3.0, 0.5, -0.5], [3.2, 1.5, 0.5]), 2, false);
+    b.add_textured_box(Aabb::new([4.0, -0.5, 1.0], [4.2, 0.5, 2.0]), 3, false);
+    let pose = Pose::look_at(Vec3::zeros(), Vec3::new(1.0, 0.0, 0.0), Vec3::z());
+    (b.build(), pose)
+}
+
+#[test]
+fn depth_equals_perpendicular_distance() {
+    let (scene, pose) = wall_scene();
+    let cam = PinholeCamera::default();
+    let img = render(&scene, &cam, &pose, &RenderOptions::default());
+    assert_eq!(img.rgb.len(), 640 * 480 * 3);
+    assert_eq!(img.depth.len(), 640 * 480);
+    // Centre pixel and far corners see the wall: depth along z is the perpendicular distance.
+    for (u, v) in [(320, 240), (319, 239), (0, 0), (639, 479), (600, 240)] {
+        assert_eq!(img.depth_at(u, v), 5.0, "pixel ({u},{v})");
+    }
+}
+
+#[test]
+fn camera_convention_x_right_y_down() {
+    let (scene, pose) = wall_scene();
+    let cam = PinholeCamera::default();
+    let img = render(&scene, &cam, &pose, &RenderOptions::default());
+    // World +y is camera -x (left): the box at y in [0.5, 1.5] appears left of centre.
+    let left = (320.0 * (-1.0 / 3.0) + 320.0) as u32; // projection of (3, 1, 0)
+    assert!((img.depth_at(left, 240) - 3.0).abs() < 1e-6);
+    assert_eq!(img.depth_at(640 - left, 240), 5.0);
+    // Back-project the left pixel: negative camera x, and it maps to the box's front face.
+    let d = img.depth_at(left, 240) as f64;
+    let p_c = cam.ray_dir(left as f64 + 0.5, 240.5) * d;
+    assert!(p_c.x < 0.0);
+    let p_w = pose.transform_point(&p_c);
+    assert!((p_w.x - 3.0).abs() < 1e-6 && p_w.y > 0.5 && p_w.y < 1.5);
+    // World +z is camera -y (up): the box at z in [1, 2] appears above centre (smaller v).
+    let up = (320.0 * (-1.5 / 4.0) + 240.0) as u32; // projection of (4, 0, 1.5)
+    assert!((img.depth_at(320, up) - 4.0).abs() < 1e-6);
+    assert_eq!(img.depth_at(320, 480 - up), 5.0);
+    // Projection is consistent with the pose.
+    let (pu, pv) = cam
+        .project(&pose.inverse_transform_point(&Vec3::new(3.0, 1.0, 0.0)))
+        .unwrap();
+    assert!((pu - 320.0 * (-1.0 / 3.0) - 320.0).abs() < 1e-9 && (pv - 240.0).abs() < 1e-9);
+}
+
+#[test]
+fn no_hit_is_infinite_depth() {
+    let (scene, _) = wall_scene();
+    let pose = Pose::look_at(Vec3::zeros(), Vec3::new(-1.0, 0.0, 0.0), Vec3::z());
+    let cam = PinholeCamera {
+        width: 32,
+        height: 24,
+        cx: 16.0,
+        cy: 12.0,
+        fx: 16.0,
+        fy: 16.0,
+    };
+    let img = render(&scene, &cam, &pose, &RenderOptions::default());
+    assert!(img.depth.iter().all(|d| d.is_infinite()));
+    assert!(img.rgb.iter().all(|&c| c == 0));
+}
+
+#[test]
+fn rendering_is_deterministic_and_supersampling_works() {
+    let scene = Scene::room(11);
+    let pose = Pose::look_at(
+        Vec3::new(0.5, 0.5, 1.6),
+        Vec3::new(5.0, 4.0, 0.8),
+        Vec3::z(),
+    );
+    let cam = PinholeCamera {
+        width: 160,
+        height: 120,
+        cx: 80.0,
+        cy: 60.0,
+        fx: 80.0,
+        fy: 80.0,
+    };
+    let opts = RenderOptions::default();
+    let a = render(&scene, &cam, &pose, &opts);
+    let b = render(&scene, &cam, &pose, &opts);
+    assert_eq!(a, b);
+    assert!(
+        a.depth.iter().all(|d| d.is_finite()),
+        "closed room: every ray hits"
+    );
+    let ss = RenderOptions {
+        supersample: 3,
+        ..opts
+    };
+    let c = render(&scene, &cam, &pose, &ss);
+    assert_eq!(c, render(&scene, &cam, &pose, &ss));
+    assert_eq!(c.depth, a.depth);
+    assert_ne!(c.rgb, a.rgb);
+    // Textured image has real contrast.
+    let (lo, hi) = a
+        .rgb
+        .iter()
+        .fold((255u8, 0u8), |(l, h), &x| (l.min(x), h.max(x)));
+    assert!(hi - lo > 100);
+}
+
+fn tmp_path(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("fif-render-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn png_round_trip() {
+    let scene = Scene::room(2);
+    let pose = Pose::look_at(
+        Vec3::new(3.0, 2.5, 1.5),
+        Vec3::new(6.0, 2.5, 1.0),
+        Vec3::z(),
+    );
+    let cam = PinholeCamera {
+        width: 64,
+        height: 48,
+        cx: 32.0,
+        cy: 24.0,
+        fx: 32.0,
+        fy: 32.0,
+    };
+    let mut img: Image = render(&scene, &cam, &pose, &RenderOptions::default());
+    img.depth[0] = f32::INFINITY;
+    let p = tmp_path("rgb.png");
+    write_png(&p, &img).unwrap();
+    let back = image::open(&p).unwrap().to_rgb8();
+    assert_eq!(back.dimensions(), (64, 48));
+    assert_eq!(back.get_pixel(10, 20).0, img.pixel(10, 20));
+    assert_eq!(back.as_raw(), &img.rgb);
+
+    let pd = tmp_path("depth.png");
+    write_depth_png(&pd, &img, 10.0).unwrap();
+    let dback = image::open(&pd).unwrap();
+    assert!(matches!(dback.color(), image::ColorType::L16));
+    let dback = dback.to_luma16();
+    assert_eq!(dback.dimensions(), (64, 48));
+    assert_eq!(dback.get_pixel(0, 0).0[0], 0);
+    assert_eq!(
+        dback.get_pixel(32, 24).0[0],
+        depth_to_mm(img.depth_at(32, 24), 10.0)
+    );
+    assert!(dback.get_pixel(32, 24).0[0] > 0);
+    // No temporary files are left behind.
+    let left: Vec<_> = std::fs::read_dir(p.parent().unwrap())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+    std::fs::remove_dir_all(p.parent().unwrap()).unwrap();
+}
+
+#[test]
+fn warehouse_render_timing() {
+    let scene = Scene::warehouse(7);
+    let pose = Pose::look_at(
+        Vec3::new(2.0, 2.0, 1.6),
+        Vec3::new(30.0, 12.0, 2.0),
+        Vec3::z(),
+    );
+    let cam = PinholeCamera::default();
+    let opts = RenderOptions::default();
+    let _ = render(&scene, &cam, &pose, &opts); // warm-up (thread pool)
+    let t = std::time::Instant::now();
+    let img = render(&scene, &cam, &pose, &opts);
+    let dt = t.elapsed();
+    eprintln!(
+        "warehouse 640x480 render: {:.1} ms ({} boxes, {} threads)",
+        dt.as_secs_f64() * 1e3,
+        scene.boxes().len(),
+        rayon::current_num_threads()
+    );
+    assert!(img.depth.iter().all(|d| d.is_finite()));
+}

@@ -1,0 +1,18 @@
+//! Analytic box scenes for the Fisher Information Field reimplementation.
+//!
+//! * [`Aabb`]: axis-aligned boxes with exact slab ray intersection and an exact signed
+//!   distance with analytic gradient.
+//! * [`Scene`]: a flat list of solid boxes (plus a small BVH) with per-face procedural
+//!   [`Texture`]s, ray casting ([`Scene::cast_ray`]), signed distance
+//!   ([`Scene::signed_distance_gradient`]) and procedural builders ([`Scene::warehouse`],
+//!   [`Scene::room`]).
+//!
+//! Conventions: world frame z up, metres.
+
+pub mod geometry;
+pub mod scene;
+pub mod texture;
+
+pub use geometry::{Aabb, BoxEntry, Vec3, face_axes};
+pub use scene::{Hit, Scene, SceneBuilder, SurfaceId};
+pub use texture::{Texture, TextureKind, fbm, value_noise};
