@@ -1,5 +1,6 @@
 //! Every experiment runs end to end with `--quick` and writes its summary, run record and figures;
 //! the results page is generated from them and states a verdict per claim.
+#![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -1,5 +1,6 @@
 //! The `fif` binary end to end: outputs agree with the library and with each other, and every bad
 //! input exits non-zero with one line naming the file, row and field, leaving no output file.
+#![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -3,6 +3,8 @@
 //! query poses with positions in 0.8x the field range. Run with `cargo bench -p fif-core` or
 //! `just bench-core`. Query benches time one pass over the 200 poses (divide by 200 for per-query).
 
+#![allow(clippy::unwrap_used)] // a benchmark of fixed, valid inputs
+
 use std::hint::black_box;
 use std::sync::LazyLock;
 
@@ -46,9 +48,9 @@ static SETTING: LazyLock<Setting> = LazyLock::new(|| {
                 r.random_range(-1.6..1.6),
             );
             let q = UnitQuaternion::from_euler_angles(
-                r.random_range(-3.14..3.14),
+                r.random_range(-std::f64::consts::PI..std::f64::consts::PI),
                 r.random_range(-1.5..1.5),
-                r.random_range(-3.14..3.14),
+                r.random_range(-std::f64::consts::PI..std::f64::consts::PI),
             );
             Pose::new(q.to_rotation_matrix(), t)
         })

@@ -1,5 +1,6 @@
 //! Where the visibility model is exact, the field equals the point-cloud FIM; the global-frame FIM
 //! is rotation invariant (eq. `global_fim_eq`).
+#![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 mod common;
 

@@ -1,4 +1,5 @@
 //! Analytic metric gradients match central finite differences, for every map type.
+#![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 mod common;
 

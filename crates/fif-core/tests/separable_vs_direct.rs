@@ -1,5 +1,6 @@
 //! The separable decomposition (eq. `fim_separation`) equals the direct sum
 //! `sum_i v(T, p_i) I_i` to round-off, for every model, at lattice points and interpolated.
+#![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 mod common;
 

@@ -1,5 +1,6 @@
 //! Incremental add/remove equals a rebuild; save/load round-trips bit-exactly; a file of another
 //! version is refused.
+#![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 mod common;
 

@@ -39,10 +39,10 @@ mod tests {
             assert!((r * a - 1.0).abs() < 4e-16, "a = {a}: {r}");
             a *= 1.0137;
         }
-        for c in [-1.0, -0.3, 0.2, 0.7071, 0.9, 1.0] {
+        for c in [-1.0, -0.3, 0.2, std::f64::consts::FRAC_1_SQRT_2, 0.9, 1.0] {
             let (x, y) = (
-                sigmoid_visibility_fused(c, 0.7071, 15.0, true),
-                sigmoid_visibility(c, 0.7071, 15.0),
+                sigmoid_visibility_fused(c, std::f64::consts::FRAC_1_SQRT_2, 15.0, true),
+                sigmoid_visibility(c, std::f64::consts::FRAC_1_SQRT_2, 15.0),
             );
             assert!((x - y).abs() <= 1e-14 * y, "{c}: {x} vs {y}");
         }

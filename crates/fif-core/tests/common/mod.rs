@@ -1,4 +1,5 @@
 //! Shared test fixtures: seeded landmark sets and poses.
+#![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 #![allow(dead_code)]
 
 use fif_core::{Point3, Pose, Vector3};
