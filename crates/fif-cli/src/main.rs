@@ -37,6 +37,8 @@ enum Command {
     GpParams(commands::GpParamsArgs),
     /// Fit the GP hyperparameters (marginal likelihood, sigmoid visibility) and write the file.
     FitGp(commands::FitGpArgs),
+    /// Render RGB and depth PNGs of a procedural scene at the poses of a pose file.
+    Render(commands::RenderArgs),
     /// The small default job: simulate the paper's landmarks, build a field, query it against
     /// the point cloud, print a summary.
     Demo(commands::DemoArgs),
@@ -52,6 +54,7 @@ fn main() -> ExitCode {
         Command::Threshold(a) => commands::threshold(a),
         Command::GpParams(a) => commands::gp_params(a),
         Command::FitGp(a) => commands::fit_gp(a),
+        Command::Render(a) => commands::render(a),
         Command::Demo(a) => commands::demo(a),
     };
     match result {

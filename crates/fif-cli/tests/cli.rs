@@ -629,6 +629,52 @@ fn error_gp_params_for_another_sample_count() {
 }
 
 #[test]
+fn render_writes_rgb_and_depth_per_pose_and_refuses_an_unknown_scene() {
+    let d = Dir::new("render");
+    let poses = d.file(
+        "p.csv",
+        "tx,ty,tz,qw,qx,qy,qz\n3,2.5,1.5,0.5,-0.5,0.5,-0.5\n3,2.5,1.5,1,0,0,0\n",
+    );
+    let cam = d.file(
+        "cam.json",
+        r#"{"fx": 40, "fy": 40, "cx": 40, "cy": 30, "width": 80, "height": 60}"#,
+    );
+    let out = d.path("views");
+    let (ok, stdout, err) = fif(&[
+        "render",
+        "--scene",
+        "room",
+        "--poses",
+        s(&poses),
+        "--camera",
+        s(&cam),
+        "--out",
+        s(&out),
+    ]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("rendered 2 views"), "{stdout}");
+    for f in [
+        "000000.png",
+        "000000_depth.png",
+        "000001.png",
+        "000001_depth.png",
+    ] {
+        let bytes = std::fs::read(out.join(f)).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{f}");
+    }
+    let (ok, _, err) = fif(&[
+        "render",
+        "--scene",
+        "castle",
+        "--poses",
+        s(&poses),
+        "--out",
+        s(&out),
+    ]);
+    assert!(!ok && err.contains("castle"), "{err}");
+}
+
+#[test]
 fn demo_runs_and_writes_its_files() {
     let d = Dir::new("demo");
     let (ok, out, err) = fif(&[
