@@ -113,16 +113,22 @@ fn nnls(a: &DMatrix<f64>, y: &DVector<f64>) -> DVector<f64> {
     x
 }
 
-/// Fallback: Bernstein coefficients `b_0 <= .. <= b_p` in `x = (c + 1)/2` (monotone by
-/// construction, a sufficient condition, so a looser fit), by NNLS on their increments.
-fn fit_bernstein(order: usize, alpha: f64, k_s: f64) -> Result<PolynomialVisibility> {
-    let p = order;
+/// The fit grid `c_m` (step 1 of the module docs) and the sigmoid targets `y_m` there.
+fn fit_targets(alpha: f64, k_s: f64) -> (Vec<f64>, DVector<f64>) {
     let m = FIT_POINTS;
     let ca = alpha.cos();
     let cs: Vec<f64> = (0..m)
         .map(|i| -1.0 + 2.0 * i as f64 / (m - 1) as f64)
         .collect();
     let y = DVector::from_iterator(m, cs.iter().map(|&c| sigmoid_visibility(c, ca, k_s)));
+    (cs, y)
+}
+
+/// Fallback: Bernstein coefficients `b_0 <= .. <= b_p` in `x = (c + 1)/2` (monotone by
+/// construction, a sufficient condition, so a looser fit), by NNLS on their increments.
+fn fit_bernstein(order: usize, cs: &[f64], y: &DVector<f64>) -> Result<PolynomialVisibility> {
+    let p = order;
+    let m = cs.len();
     // Bernstein basis values.
     let bern = DMatrix::from_fn(m, p + 1, |r, j| {
         let x = (cs[r] + 1.0) / 2.0;
@@ -137,7 +143,7 @@ fn fit_bernstein(order: usize, alpha: f64, k_s: f64) -> Result<PolynomialVisibil
             (i..=p).map(|j| bern[(r, j)]).sum()
         }
     });
-    let theta = nnls(&a, &y);
+    let theta = nnls(&a, y);
     let mut b = vec![theta[0] - theta[1]; p + 1];
     for j in 1..=p {
         b[j] = b[j - 1] + theta[j + 1];
@@ -215,12 +221,8 @@ pub fn fit_monotone_polynomial(order: usize, alpha: f64, k_s: f64) -> Result<Pol
     }
     let p = order;
     let n = p + 1;
-    let m = FIT_POINTS;
-    let ca = alpha.cos();
-    let cs: Vec<f64> = (0..m)
-        .map(|i| -1.0 + 2.0 * i as f64 / (m - 1) as f64)
-        .collect();
-    let y = DVector::from_iterator(m, cs.iter().map(|&c| sigmoid_visibility(c, ca, k_s)));
+    let (cs, y) = fit_targets(alpha, k_s);
+    let m = cs.len();
     let e = DMatrix::from_fn(m, n, |r, j| chebyshev(p, cs[r]).0[j]);
     // LSI: min |E a - y| s.t. G a >= 0, G = derivative rows at the constraint points.
     let g = DMatrix::from_fn(MONOTONE_POINTS, n, |r, j| {
@@ -282,10 +284,7 @@ pub fn fit_monotone_polynomial(order: usize, alpha: f64, k_s: f64) -> Result<Pol
     let (polynomial, method) = if is_monotone(&lsi) {
         (lsi, FitMethod::ConstrainedLeastSquares)
     } else {
-        (
-            fit_bernstein(order, alpha, k_s)?,
-            FitMethod::OrderedBernstein,
-        )
+        (fit_bernstein(order, &cs, &y)?, FitMethod::OrderedBernstein)
     };
     if !is_monotone(&polynomial) {
         return Err(FifError::InvalidParameter {
