@@ -292,23 +292,7 @@ impl Fitter {
     /// likelihood (module documentation).
     pub fn fit(&self, y: &[f64]) -> Result<LandmarkFit> {
         let n = self.n_samples();
-        if y.len() != n {
-            return Err(invalid(
-                "number of targets",
-                y.len(),
-                &format!("must equal the number of sample axes ({n})"),
-            ));
-        }
-        if let Some(v) = y.iter().find(|v| !v.is_finite()) {
-            return Err(invalid("target", v, "must be finite"));
-        }
-        if y.iter().all(|v| *v == 0.0) {
-            return Err(invalid(
-                "targets",
-                "all zero",
-                "the variance is then undetermined",
-            ));
-        }
+        lml::check_targets(y, n)?;
         let yv = DVector::from_column_slice(y);
         let mut evaluations = 0usize;
         let mut jittered = 0usize;

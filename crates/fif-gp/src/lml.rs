@@ -181,25 +181,14 @@ pub(crate) fn evaluate(
     })
 }
 
-/// Checks the sample axes and targets of one landmark: non-empty, equal lengths, finite,
-/// unit-free axes finite, `y` not identically zero.
-pub(crate) fn check_data(axes: &[Vector3], y: &[f64], noise: f64) -> Result<()> {
-    if axes.len() < 2 {
-        return Err(invalid(
-            "number of sample axes",
-            axes.len(),
-            "need at least 2 (the length scale is undetermined otherwise)",
-        ));
-    }
-    if y.len() != axes.len() {
+/// Checks one landmark's targets: one per sample axis (`n`), finite, not identically zero.
+pub(crate) fn check_targets(y: &[f64], n: usize) -> Result<()> {
+    if y.len() != n {
         return Err(invalid(
             "number of targets",
             y.len(),
-            &format!("must equal the number of sample axes ({})", axes.len()),
+            &format!("must equal the number of sample axes ({n})"),
         ));
-    }
-    if let Some(a) = axes.iter().find(|a| !a.iter().all(|v| v.is_finite())) {
-        return Err(invalid("sample axis", format!("{a:?}"), "must be finite"));
     }
     if let Some(v) = y.iter().find(|v| !v.is_finite()) {
         return Err(invalid("target", v, "must be finite"));
@@ -211,6 +200,23 @@ pub(crate) fn check_data(axes: &[Vector3], y: &[f64], noise: f64) -> Result<()> 
             "the variance is then undetermined",
         ));
     }
+    Ok(())
+}
+
+/// Checks the sample axes and targets of one landmark: non-empty, equal lengths, finite,
+/// unit-free axes finite, `y` not identically zero.
+pub(crate) fn check_data(axes: &[Vector3], y: &[f64], noise: f64) -> Result<()> {
+    if axes.len() < 2 {
+        return Err(invalid(
+            "number of sample axes",
+            axes.len(),
+            "need at least 2 (the length scale is undetermined otherwise)",
+        ));
+    }
+    if let Some(a) = axes.iter().find(|a| !a.iter().all(|v| v.is_finite())) {
+        return Err(invalid("sample axis", format!("{a:?}"), "must be finite"));
+    }
+    check_targets(y, axes.len())?;
     if !(noise.is_finite() && noise >= 0.0) {
         return Err(invalid("noise", noise, "must be finite and >= 0"));
     }
