@@ -230,19 +230,7 @@ pub fn sorted(v: &[f64]) -> Vec<f64> {
     s
 }
 
-/// Linear-interpolation quantile of sorted data (`q` in [0, 1]); NaN when empty.
-pub fn quantile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let x = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
-    let (i, f) = (x.floor() as usize, x - x.floor());
-    if i + 1 < sorted.len() {
-        sorted[i] * (1.0 - f) + sorted[i + 1] * f
-    } else {
-        sorted[i]
-    }
-}
+pub use fif_core::stats::quantile_sorted as quantile;
 
 /// Median, p25, p75 of `v`.
 pub fn median_iqr(v: &[f64]) -> (f64, f64, f64) {

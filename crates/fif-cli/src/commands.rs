@@ -521,15 +521,7 @@ fn median(v: &mut [f64]) -> f64 {
     quantile(v, 0.5)
 }
 
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    let x = q * (sorted.len() - 1) as f64;
-    let (i, f) = (x.floor() as usize, x - x.floor());
-    if i + 1 < sorted.len() {
-        sorted[i] * (1.0 - f) + sorted[i + 1] * f
-    } else {
-        sorted[i]
-    }
-}
+use fif_core::stats::quantile_sorted as quantile;
 
 /// Median time per call of `f` over `poses`, in microseconds (best of 5 passes).
 fn time_us(poses: &[fif_core::Pose], mut f: impl FnMut(&fif_core::Pose) -> f64) -> f64 {

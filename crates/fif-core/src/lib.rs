@@ -56,6 +56,7 @@ pub mod potential;
 pub mod predicate;
 pub mod simd;
 pub mod spec;
+pub mod stats;
 pub mod sym6;
 pub mod threshold;
 pub mod visibility;

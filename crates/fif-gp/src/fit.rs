@@ -517,23 +517,7 @@ pub struct FitReport {
     pub per_landmark: Vec<LandmarkFit>,
 }
 
-/// The `p`-quantile (`0 <= p <= 1`) of `v` by linear interpolation between order statistics
-/// (`numpy.percentile`'s default); NaN for an empty slice.
-pub fn quantile(v: &[f64], p: f64) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let pos = p.clamp(0.0, 1.0) * (s.len() - 1) as f64;
-    let i = pos.floor() as usize;
-    let frac = pos - i as f64;
-    if i + 1 < s.len() {
-        s[i] + frac * (s[i + 1] - s[i])
-    } else {
-        s[i]
-    }
-}
+pub use fif_core::stats::quantile;
 
 /// Fits every landmark of `config` (in parallel over landmarks with rayon; each landmark's fit is
 /// independent and the results are reduced in landmark order, so the result does not depend on
