@@ -1,0 +1,23 @@
+//! Perception-aware planning with an information map (Sec. V-B and VI-B of the paper).
+//!
+//! - [`mount`]: the camera-to-body extrinsic and the pull-back of metric gradients;
+//! - [`collision`]: the collision potential on the scene's signed distance (Oleynikova et al.);
+//! - [`esdf`]: a voxel ESDF sampled from the analytic signed distance (memory comparison);
+//! - [`rrt_star`]: RRT* over `R^3 x SO(2)` with clearance and information-threshold validity;
+//! - [`polynomial`]: piecewise polynomial trajectories in the unconstrained formulation of
+//!   Richter et al.;
+//! - [`lbfgs`]: the L-BFGS minimiser used by the trajectory optimisation;
+//! - [`trajopt`]: trajectory optimisation with dynamic, collision and information costs through
+//!   differential flatness.
+
+pub mod collision;
+pub mod error;
+pub mod esdf;
+pub mod lbfgs;
+pub mod mount;
+pub mod polynomial;
+pub mod rrt_star;
+pub mod trajopt;
+
+pub use error::{PlanError, Result};
+pub use mount::CameraMount;
