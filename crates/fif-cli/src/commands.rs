@@ -449,20 +449,8 @@ pub fn render(a: RenderArgs) -> CliResult<()> {
         other => return Err(format!("--scene {other}: expected warehouse or room")),
     };
     let cam = load_camera(a.camera.as_deref())?;
-    if cam.width.fract() != 0.0 || cam.height.fract() != 0.0 {
-        return Err(format!(
-            "camera width/height must be whole pixels (got {} x {})",
-            cam.width, cam.height
-        ));
-    }
-    let camera = fif_render::PinholeCamera {
-        fx: cam.fx,
-        fy: cam.fy,
-        cx: cam.cx,
-        cy: cam.cy,
-        width: cam.width as u32,
-        height: cam.height as u32,
-    };
+    let camera = cam;
+    fif_render::image_size(&camera).map_err(|e| e.to_string())?;
     let poses = fif_sim::read_poses(&a.poses).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", shown(&a.out)))?;
     let options = fif_render::RenderOptions {
@@ -472,12 +460,7 @@ pub fn render(a: RenderArgs) -> CliResult<()> {
     let pb = progress(poses.len() as u64, "rendering");
     let t0 = Instant::now();
     for (i, p) in poses.iter().enumerate() {
-        let img = fif_render::render(
-            &scene,
-            &camera,
-            &fif_render::Pose::new(p.rotation, p.translation),
-            &options,
-        );
+        let img = fif_render::render(&scene, &camera, p, &options).map_err(|e| e.to_string())?;
         fif_render::write_png(a.out.join(format!("{i:06}.png")), &img)
             .map_err(|e| format!("{}: {e}", shown(&a.out)))?;
         fif_render::write_depth_png(a.out.join(format!("{i:06}_depth.png")), &img, 65.0)

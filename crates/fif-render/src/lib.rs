@@ -12,96 +12,58 @@ use nalgebra::{Matrix3, Rotation3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Pinhole intrinsics (pixels).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PinholeCamera {
-    /// Focal length along x.
-    pub fx: f64,
-    /// Focal length along y.
-    pub fy: f64,
-    /// Principal point x.
-    pub cx: f64,
-    /// Principal point y.
-    pub cy: f64,
-    /// Image width.
-    pub width: u32,
-    /// Image height.
-    pub height: u32,
-}
+/// The camera and pose types are the core's (`fif_core::PinholeCamera`, `fif_core::Pose`,
+/// `T_wc` with the core's conventions), so a pose that queries a field renders the same view.
+pub use fif_core::{PinholeCamera, Pose};
 
-impl Default for PinholeCamera {
-    /// `fx = fy = 320`, `cx = 320`, `cy = 240`, 640 x 480.
-    fn default() -> Self {
-        Self {
-            fx: 320.0,
-            fy: 320.0,
-            cx: 320.0,
-            cy: 240.0,
-            width: 640,
-            height: 480,
-        }
-    }
-}
-
-impl PinholeCamera {
-    /// Camera-frame ray direction (with `z = 1`) through image point `(x, y)` (pixels,
-    /// continuous coordinates: pixel `(u, v)` centre is `(u + 0.5, v + 0.5)`).
-    pub fn ray_dir(&self, x: f64, y: f64) -> Vec3 {
-        Vec3::new((x - self.cx) / self.fx, (y - self.cy) / self.fy, 1.0)
-    }
-
-    /// Projection of a camera-frame point to continuous pixel coordinates (`None` behind the camera).
-    pub fn project(&self, p_c: &Vec3) -> Option<(f64, f64)> {
-        (p_c.z > 0.0).then(|| {
-            (
-                self.fx * p_c.x / p_c.z + self.cx,
-                self.fy * p_c.y / p_c.z + self.cy,
-            )
-        })
-    }
-}
-
-/// Camera pose `T_wc` (camera-to-world).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pose {
-    /// Rotation camera-to-world (columns: camera x, y, z axes in world coordinates).
-    pub r_wc: Rotation3<f64>,
-    /// Camera centre in world coordinates.
-    pub t_wc: Vec3,
-}
-
-impl Pose {
-    /// Pose from rotation and translation.
-    pub fn new(r_wc: Rotation3<f64>, t_wc: Vec3) -> Self {
-        Self { r_wc, t_wc }
-    }
-
-    /// Camera at `eye` looking at `target`, with image "up" (`-y_c`) as close as possible to
-    /// `up` (world). Panics-free: if `target - eye` is parallel to `up`, another up is used.
-    pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Self {
-        let z = (target - eye).normalize();
-        let mut x = z.cross(&up);
+/// The camera at `eye` looking at `target`, with image "up" (`-y_c`) as close as possible to
+/// `up` (world); when `target - eye` is parallel to `up`, another up is used.
+pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Pose {
+    let z = (target - eye).normalize();
+    let mut x = z.cross(&up);
+    if x.norm() < 1e-9 {
+        x = z.cross(&Vec3::x());
         if x.norm() < 1e-9 {
-            x = z.cross(&Vec3::x());
-            if x.norm() < 1e-9 {
-                x = z.cross(&Vec3::y());
-            }
+            x = z.cross(&Vec3::y());
         }
-        let x = x.normalize();
-        let y = z.cross(&x);
-        let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
-        Self { r_wc: r, t_wc: eye }
     }
+    let x = x.normalize();
+    let y = z.cross(&x);
+    Pose::new(
+        Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
+        eye,
+    )
+}
 
-    /// Map a camera-frame point to the world frame.
-    pub fn transform_point(&self, p_c: &Vec3) -> Vec3 {
-        self.r_wc * p_c + self.t_wc
-    }
+/// Camera-frame ray direction (with `z = 1`) through image point `(x, y)` (pixels, continuous
+/// coordinates: pixel `(u, v)` has its centre at `(u + 0.5, v + 0.5)`).
+#[inline]
+fn ray_dir(camera: &PinholeCamera, x: f64, y: f64) -> Vec3 {
+    Vec3::new(
+        (x - camera.cx) / camera.fx,
+        (y - camera.cy) / camera.fy,
+        1.0,
+    )
+}
 
-    /// Map a world point to the camera frame.
-    pub fn inverse_transform_point(&self, p_w: &Vec3) -> Vec3 {
-        self.r_wc.inverse() * (p_w - self.t_wc)
-    }
+/// The image size of `camera` in whole pixels, or an error naming the field.
+pub fn image_size(camera: &PinholeCamera) -> Result<(u32, u32), RenderError> {
+    camera
+        .validate()
+        .map_err(|e| RenderError::Camera(e.to_string()))?;
+    let whole = |name: &str, v: f64| {
+        if v.fract() == 0.0 && v >= 1.0 && v <= 65535.0 {
+            Ok(v as u32)
+        } else {
+            Err(RenderError::Camera(format!(
+                "camera.{name} = {v}: must be a whole number of pixels in 1..=65535"
+            )))
+        }
+    };
+    Ok((
+        whole("width", camera.width)?,
+        whole("height", camera.height)?,
+    ))
 }
 
 /// Rendering options.
@@ -164,6 +126,9 @@ pub enum RenderError {
     /// Encoder error.
     #[error("image encoding error: {0}")]
     Image(#[from] image::ImageError),
+    /// The camera cannot be rendered (not whole pixels, or invalid).
+    #[error("{0}")]
+    Camera(String),
     /// The path has no file name.
     #[error("invalid output path: {0}")]
     InvalidPath(String),
@@ -176,21 +141,23 @@ fn shade(n: &Vec3, l: &Vec3, view: &Vec3) -> f32 {
     (0.35 + 0.65 * (0.6 * n.dot(l).abs() + 0.4 * n.dot(view).abs())) as f32
 }
 
-/// Render `scene` from `pose` with `camera`. Rows are rendered in parallel (rayon); the
+/// Render `scene` from `pose` with `camera` (an error when the camera's size is not whole
+/// pixels). Rows are rendered in parallel (rayon); the
 /// result is deterministic (independent of thread count).
 pub fn render(
     scene: &Scene,
     camera: &PinholeCamera,
     pose: &Pose,
     options: &RenderOptions,
-) -> Image {
-    let (w, h) = (camera.width as usize, camera.height as usize);
+) -> Result<Image, RenderError> {
+    let (width, height) = image_size(camera)?;
+    let (w, h) = (width as usize, height as usize);
     let mut rgb = vec![0u8; w * h * 3];
     let mut depth = vec![f32::INFINITY; w * h];
     let n = options.supersample.max(1) as usize;
     let light = Vec3::from(options.light_dir).normalize();
-    let r = pose.r_wc.matrix();
-    let o = pose.t_wc;
+    let r = pose.rotation.matrix();
+    let o = pose.translation;
     let max_t = options.max_depth;
     // Traces a camera-frame direction with z = 1, so the hit parameter t is the depth.
     let trace = |dc: Vec3| -> Option<(f64, [f32; 3])> {
@@ -206,7 +173,7 @@ pub fn render(
         .enumerate()
         .for_each(|(v, (row, drow))| {
             for u in 0..w {
-                let centre = trace(camera.ray_dir(u as f64 + 0.5, v as f64 + 0.5));
+                let centre = trace(ray_dir(camera, u as f64 + 0.5, v as f64 + 0.5));
                 drow[u] = centre.map_or(f32::INFINITY, |c| c.0 as f32);
                 let col = if n == 1 {
                     centre.map_or(bg, |c| c.1)
@@ -216,7 +183,7 @@ pub fn render(
                         for i in 0..n {
                             let x = u as f64 + (i as f64 + 0.5) / n as f64;
                             let y = v as f64 + (j as f64 + 0.5) / n as f64;
-                            let c = trace(camera.ray_dir(x, y)).map_or(bg, |c| c.1);
+                            let c = trace(ray_dir(camera, x, y)).map_or(bg, |c| c.1);
                             for k in 0..3 {
                                 acc[k] += c[k];
                             }
@@ -229,12 +196,12 @@ pub fn render(
                 }
             }
         });
-    Image {
-        width: camera.width,
-        height: camera.height,
+    Ok(Image {
+        width,
+        height,
         rgb,
         depth,
-    }
+    })
 }
 
 /// Write `path` atomically: encode to a temporary file in the same folder, then rename.

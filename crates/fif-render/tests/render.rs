@@ -2,7 +2,8 @@
 #![allow(clippy::unwrap_used)]
 
 use fif_render::{
-    Image, PinholeCamera, Pose, RenderOptions, depth_to_mm, render, write_depth_png, write_png,
+    Image, PinholeCamera, Pose, RenderOptions, depth_to_mm, look_at, render, write_depth_png,
+    write_png,
 };
 use fif_scene::{Aabb, Scene, SceneBuilder, Vec3};
 
@@ -13,7 +14,7 @@ fn wall_scene() -> (Scene, Pose) {
     b.add_textured_box(Aabb::new([5.0, -50.0, -50.0], [6.0, 50.0, 50.0]), 1, false);
     b.add_textured_box(Aabb::new([3.0, 0.5, -0.5], [3.2, 1.5, 0.5]), 2, false);
     b.add_textured_box(Aabb::new([4.0, -0.5, 1.0], [4.2, 0.5, 2.0]), 3, false);
-    let pose = Pose::look_at(Vec3::zeros(), Vec3::new(1.0, 0.0, 0.0), Vec3::z());
+    let pose = look_at(Vec3::zeros(), Vec3::new(1.0, 0.0, 0.0), Vec3::z());
     (b.build(), pose)
 }
 
@@ -21,7 +22,7 @@ fn wall_scene() -> (Scene, Pose) {
 fn depth_equals_perpendicular_distance() {
     let (scene, pose) = wall_scene();
     let cam = PinholeCamera::default();
-    let img = render(&scene, &cam, &pose, &RenderOptions::default());
+    let img = render(&scene, &cam, &pose, &RenderOptions::default()).unwrap();
     assert_eq!(img.rgb.len(), 640 * 480 * 3);
     assert_eq!(img.depth.len(), 640 * 480);
     // Centre pixel and far corners see the wall: depth along z is the perpendicular distance.
@@ -34,41 +35,44 @@ fn depth_equals_perpendicular_distance() {
 fn camera_convention_x_right_y_down() {
     let (scene, pose) = wall_scene();
     let cam = PinholeCamera::default();
-    let img = render(&scene, &cam, &pose, &RenderOptions::default());
+    let img = render(&scene, &cam, &pose, &RenderOptions::default()).unwrap();
     // World +y is camera -x (left): the box at y in [0.5, 1.5] appears left of centre.
     let left = (320.0 * (-1.0 / 3.0) + 320.0) as u32; // projection of (3, 1, 0)
     assert!((img.depth_at(left, 240) - 3.0).abs() < 1e-6);
     assert_eq!(img.depth_at(640 - left, 240), 5.0);
     // Back-project the left pixel: negative camera x, and it maps to the box's front face.
     let d = img.depth_at(left, 240) as f64;
-    let p_c = cam.ray_dir(left as f64 + 0.5, 240.5) * d;
+    let p_c = Vec3::new(
+        (left as f64 + 0.5 - cam.cx) / cam.fx,
+        (240.5 - cam.cy) / cam.fy,
+        1.0,
+    ) * d;
     assert!(p_c.x < 0.0);
-    let p_w = pose.transform_point(&p_c);
+    let p_w = pose.rotation * p_c + pose.translation;
     assert!((p_w.x - 3.0).abs() < 1e-6 && p_w.y > 0.5 && p_w.y < 1.5);
     // World +z is camera -y (up): the box at z in [1, 2] appears above centre (smaller v).
     let up = (320.0 * (-1.5 / 4.0) + 240.0) as u32; // projection of (4, 0, 1.5)
     assert!((img.depth_at(320, up) - 4.0).abs() < 1e-6);
     assert_eq!(img.depth_at(320, 480 - up), 5.0);
     // Projection is consistent with the pose.
-    let (pu, pv) = cam
-        .project(&pose.inverse_transform_point(&Vec3::new(3.0, 1.0, 0.0)))
-        .unwrap();
+    let q = pose.rotation.inverse() * (Vec3::new(3.0, 1.0, 0.0) - pose.translation);
+    let (pu, pv) = (cam.fx * q.x / q.z + cam.cx, cam.fy * q.y / q.z + cam.cy);
     assert!((pu - 320.0 * (-1.0 / 3.0) - 320.0).abs() < 1e-9 && (pv - 240.0).abs() < 1e-9);
 }
 
 #[test]
 fn no_hit_is_infinite_depth() {
     let (scene, _) = wall_scene();
-    let pose = Pose::look_at(Vec3::zeros(), Vec3::new(-1.0, 0.0, 0.0), Vec3::z());
+    let pose = look_at(Vec3::zeros(), Vec3::new(-1.0, 0.0, 0.0), Vec3::z());
     let cam = PinholeCamera {
-        width: 32,
-        height: 24,
+        width: 32.0,
+        height: 24.0,
         cx: 16.0,
         cy: 12.0,
         fx: 16.0,
         fy: 16.0,
     };
-    let img = render(&scene, &cam, &pose, &RenderOptions::default());
+    let img = render(&scene, &cam, &pose, &RenderOptions::default()).unwrap();
     assert!(img.depth.iter().all(|d| d.is_infinite()));
     assert!(img.rgb.iter().all(|&c| c == 0));
 }
@@ -76,22 +80,22 @@ fn no_hit_is_infinite_depth() {
 #[test]
 fn rendering_is_deterministic_and_supersampling_works() {
     let scene = Scene::room(11);
-    let pose = Pose::look_at(
+    let pose = look_at(
         Vec3::new(0.5, 0.5, 1.6),
         Vec3::new(5.0, 4.0, 0.8),
         Vec3::z(),
     );
     let cam = PinholeCamera {
-        width: 160,
-        height: 120,
+        width: 160.0,
+        height: 120.0,
         cx: 80.0,
         cy: 60.0,
         fx: 80.0,
         fy: 80.0,
     };
     let opts = RenderOptions::default();
-    let a = render(&scene, &cam, &pose, &opts);
-    let b = render(&scene, &cam, &pose, &opts);
+    let a = render(&scene, &cam, &pose, &opts).unwrap();
+    let b = render(&scene, &cam, &pose, &opts).unwrap();
     assert_eq!(a, b);
     assert!(
         a.depth.iter().all(|d| d.is_finite()),
@@ -101,8 +105,8 @@ fn rendering_is_deterministic_and_supersampling_works() {
         supersample: 3,
         ..opts
     };
-    let c = render(&scene, &cam, &pose, &ss);
-    assert_eq!(c, render(&scene, &cam, &pose, &ss));
+    let c = render(&scene, &cam, &pose, &ss).unwrap();
+    assert_eq!(c, render(&scene, &cam, &pose, &ss).unwrap());
     assert_eq!(c.depth, a.depth);
     assert_ne!(c.rgb, a.rgb);
     // Textured image has real contrast.
@@ -122,20 +126,20 @@ fn tmp_path(name: &str) -> std::path::PathBuf {
 #[test]
 fn png_round_trip() {
     let scene = Scene::room(2);
-    let pose = Pose::look_at(
+    let pose = look_at(
         Vec3::new(3.0, 2.5, 1.5),
         Vec3::new(6.0, 2.5, 1.0),
         Vec3::z(),
     );
     let cam = PinholeCamera {
-        width: 64,
-        height: 48,
+        width: 64.0,
+        height: 48.0,
         cx: 32.0,
         cy: 24.0,
         fx: 32.0,
         fy: 32.0,
     };
-    let mut img: Image = render(&scene, &cam, &pose, &RenderOptions::default());
+    let mut img: Image = render(&scene, &cam, &pose, &RenderOptions::default()).unwrap();
     img.depth[0] = f32::INFINITY;
     let p = tmp_path("rgb.png");
     write_png(&p, &img).unwrap();
@@ -168,16 +172,16 @@ fn png_round_trip() {
 #[test]
 fn warehouse_render_timing() {
     let scene = Scene::warehouse(7);
-    let pose = Pose::look_at(
+    let pose = look_at(
         Vec3::new(2.0, 2.0, 1.6),
         Vec3::new(30.0, 12.0, 2.0),
         Vec3::z(),
     );
     let cam = PinholeCamera::default();
     let opts = RenderOptions::default();
-    let _ = render(&scene, &cam, &pose, &opts); // warm-up (thread pool)
+    let _ = render(&scene, &cam, &pose, &opts).unwrap(); // warm-up (thread pool)
     let t = std::time::Instant::now();
-    let img = render(&scene, &cam, &pose, &opts);
+    let img = render(&scene, &cam, &pose, &opts).unwrap();
     let dt = t.elapsed();
     eprintln!(
         "warehouse 640x480 render: {:.1} ms ({} boxes, {} threads)",

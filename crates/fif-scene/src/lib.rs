@@ -10,9 +10,11 @@
 //! Conventions: world frame z up, metres.
 
 pub mod geometry;
+pub mod occlusion;
 pub mod scene;
 pub mod texture;
 
 pub use geometry::{Aabb, BoxEntry, Vec3, face_axes};
+pub use occlusion::LineOfSight;
 pub use scene::{Hit, Scene, SceneBuilder, SurfaceId};
 pub use texture::{Texture, TextureKind, fbm, value_noise};

@@ -292,13 +292,21 @@ impl Scene {
     }
 
     /// A small room, interior `[0, 6] x [0, 5] x [0, 3]` m (z up), enclosed by 0.2 m slabs
-    /// (floor, ceiling, four walls), with 3 to 5 textured boxes on the floor. Deterministic in
-    /// `seed`.
+    /// (floor, ceiling, four walls), with 3 to 5 textured boxes on the floor. The `x = 6` wall is
+    /// plain (feature-poor: views of it alone must fail to localize); every other surface is
+    /// textured. Deterministic in `seed`.
     pub fn room(seed: u64) -> Scene {
         let mut rng = StdRng::seed_from_u64(seed);
         let mut b = SceneBuilder::new();
         let (lx, ly, lz, th) = (6.0, 5.0, 3.0, 0.2);
-        add_shell(&mut b, &mut rng, [lx, ly, lz], th, 1.0e9, 0.0);
+        add_shell(
+            &mut b,
+            &mut rng,
+            [lx, ly, lz],
+            th,
+            1.0e9,
+            PLAIN_END_WALL_ONLY,
+        );
         let n = rng.random_range(3..6);
         for _ in 0..n {
             let sx = rng.random_range(0.3..1.0);
@@ -396,6 +404,9 @@ impl Scene {
         b.build()
     }
 }
+
+/// A plain-wall probability that makes only the always-plain `x = l[0]` wall plain.
+const PLAIN_END_WALL_ONLY: f64 = 1e-300;
 
 /// Floor, ceiling and walls around `[0, l]` with slab thickness `th`; walls are split into
 /// segments of about `seg` metres, each plain with probability `plain_p`. The `x = l[0]` wall

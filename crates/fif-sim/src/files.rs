@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use fif_core::{FifError, Point3, Pose};
+use fif_core::{FifError, Point3, Pose, Vector3};
 
 /// A file that could not be read or written.
 #[derive(Debug, thiserror::Error)]
@@ -137,6 +137,50 @@ pub fn read_landmarks(path: &Path) -> Result<Vec<Point3>, FileError> {
         .into_iter()
         .map(|(_, v)| Point3::new(v[0], v[1], v[2]))
         .collect())
+}
+
+/// Reads a landmark CSV with columns `x,y,z,view_x,view_y,view_z` (the COLMAP mapping's
+/// export: position and unit average view direction, landmark towards cameras). View
+/// directions are normalised; a zero one is an error naming the row.
+pub fn read_landmarks_with_views(path: &Path) -> Result<(Vec<Point3>, Vec<Vector3>), FileError> {
+    let p = path.display().to_string();
+    let rows = read_table(
+        path,
+        ["x", "y", "z", "view_x", "view_y", "view_z"],
+        "landmark",
+    )?;
+    let mut points = Vec::with_capacity(rows.len());
+    let mut views = Vec::with_capacity(rows.len());
+    for (row, (line, v)) in rows.into_iter().enumerate() {
+        let d = Vector3::new(v[3], v[4], v[5]);
+        let n = d.norm();
+        if !(n > 1e-12) {
+            return Err(FileError::BadCell {
+                path: p,
+                line,
+                row,
+                field: "view_x".into(),
+                value: format!("({}, {}, {})", v[3], v[4], v[5]),
+                why: "view direction is zero".into(),
+            });
+        }
+        points.push(Point3::new(v[0], v[1], v[2]));
+        views.push(d / n);
+    }
+    Ok((points, views))
+}
+
+/// Writes a landmark CSV with view directions (atomically), full precision.
+pub fn write_landmarks_with_views(
+    path: &Path,
+    landmarks: &[Point3],
+    views: &[Vector3],
+) -> Result<(), FileError> {
+    let mut s = String::from("x,y,z,view_x,view_y,view_z\n");
+    for (p, v) in landmarks.iter().zip(views) {
+        let _ = writeln!(s, "{},{},{},{},{},{}", p.x, p.y, p.z, v.x, v.y, v.z);
+    }
+    write(path, &s)
 }
 
 /// Reads a pose CSV with header `tx,ty,tz,qw,qx,qy,qz` (Hamilton quaternion of `R_wc`),
