@@ -13,7 +13,11 @@ build:
 demo:
     cargo run --release --bin fif -- demo
 
-# The test suite (the command CI runs).
+# The Python venv of the COLMAP bridge (.venv with pycolmap==4.2.1, numpy; see requirements.txt).
+setup:
+    bash tools/setup-venv.sh
+
+# The test suite (the command CI runs). The COLMAP tests run when .venv exists (`just setup`).
 test:
     cargo test --release --workspace
 
@@ -59,3 +63,35 @@ sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (optimal-views ARGS) (smoot
 # Fit the GP hyperparameters for every shipped N_s and overwrite crates/fif-core/data/gp/ (the command that made them).
 fit-gp:
     for n in 30 50 70 100 120 150; do cargo run --release --bin fif -- fit-gp --samples $n --landmarks 1000 --seed 0 --out crates/fif-core/data/gp/gp_$n.json; done
+
+# --- Planning experiments (Section VI-B); need `just setup` (COLMAP) ---
+
+# The COLMAP bridge on the small room: map, register new views, print the table.
+localize-demo *ARGS: setup
+    cargo run --release -p fif-experiments --bin localize_demo -- {{ARGS}}
+
+# Map the warehouse with COLMAP from known poses; writes results/warehouse/{r2-a20,r1-a30}.csv.
+map-warehouse *ARGS: setup
+    cargo run --release -p fif-experiments --bin map_warehouse -- --config experiments/config/map_warehouse.toml {{ARGS}}
+
+# RRT* with every map variant (Table tb:rrt_fail_rate, Figs. rrt_vert_edges, rrt_vert_top, rrt_r2_a20_top).
+rrt *ARGS:
+    cargo run --release -p fif-experiments --bin rrt -- --config experiments/config/rrt.toml {{ARGS}}
+
+# Trajectory optimisation with every map variant (Tables tb:traj_aver_iter_times, Fig. traj_opt_viz).
+trajopt *ARGS:
+    cargo run --release -p fif-experiments --bin trajopt -- --config experiments/config/trajopt.toml {{ARGS}}
+
+# Render and localize the planned motions with COLMAP (failure rates, Fig. traj_opt_acc).
+plan-eval *ARGS: setup
+    cargo run --release -p fif-experiments --bin plan_eval -- --config experiments/config/plan_eval.toml {{ARGS}}
+
+# The whole pipeline, resumable (stages already up to date are skipped; `--force` reruns, `--only a,b` picks).
+reproduce *ARGS: setup
+    cargo build --release --workspace --bins
+    target/release/reproduce {{ARGS}}
+
+# The CI-sized pipeline (under 15 minutes on 2 cores); overwrites results/ and figures/ with CI-sized output.
+reproduce-quick *ARGS: setup
+    cargo build --release --workspace --bins
+    target/release/reproduce --quick {{ARGS}}

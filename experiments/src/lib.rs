@@ -6,6 +6,8 @@
 //! `figures/`). Each run writes its raw data and `summary.csv` (CSV + Parquet) and `run.json`
 //! (config, seed, git revision, machine) under `--out`, and PNG + SVG figures under `--figures`.
 
+pub mod planning;
+
 use std::path::PathBuf;
 use std::str::FromStr;
 

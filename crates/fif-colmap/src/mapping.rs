@@ -31,6 +31,8 @@ pub struct MappingConfig {
     pub clearance: f64,
     /// Margin from the scene interior's walls (m).
     pub wall_margin: f64,
+    /// The grid's y coordinates (m), e.g. the aisle centres; empty: evenly spaced by `spacing`.
+    pub rows: Vec<f64>,
     /// Pair two views when their centres are at most this far apart (m) ...
     pub pair_max_distance: f64,
     /// ... and their optical axes at most this angle apart (deg).
@@ -51,6 +53,7 @@ impl Default for MappingConfig {
             pitch_deg: -10.0,
             clearance: 0.6,
             wall_margin: 1.0,
+            rows: Vec::new(),
             pair_max_distance: 8.0,
             pair_max_angle_deg: 70.0,
             max_features: 4096,
@@ -98,12 +101,17 @@ pub fn exploration_poses(scene: &Scene, cfg: &MappingConfig) -> Result<Vec<Pose>
     let ny = (((hi[1] - lo[1] - 2.0 * cfg.wall_margin) / cfg.spacing).floor() as usize) + 1;
     let ox = lo[0] + 0.5 * (hi[0] - lo[0] - (nx - 1) as f64 * cfg.spacing);
     let oy = lo[1] + 0.5 * (hi[1] - lo[1] - (ny - 1) as f64 * cfg.spacing);
+    let rows: Vec<f64> = if cfg.rows.is_empty() {
+        (0..ny).map(|j| oy + j as f64 * cfg.spacing).collect()
+    } else {
+        cfg.rows.clone()
+    };
     let pitch = cfg.pitch_deg.to_radians();
     let mut poses = Vec::new();
     for (hz, &z) in cfg.heights.iter().enumerate() {
-        for j in 0..ny {
+        for (j, &y) in rows.iter().enumerate() {
             for i in 0..nx {
-                let p = Vector3::new(ox + i as f64 * cfg.spacing, oy + j as f64 * cfg.spacing, z);
+                let p = Vector3::new(ox + i as f64 * cfg.spacing, y, z);
                 if scene.signed_distance(&p) < cfg.clearance {
                     continue;
                 }

@@ -27,6 +27,7 @@ fn room_config() -> MappingConfig {
         pitch_deg: -10.0,
         clearance: 0.4,
         wall_margin: 1.0,
+        rows: Vec::new(),
         pair_max_distance: 4.0,
         pair_max_angle_deg: 75.0,
         max_features: 4096,

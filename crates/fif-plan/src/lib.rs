@@ -6,6 +6,7 @@
 //! - [`rrt_star`]: RRT* over `R^3 x SO(2)` with clearance and information-threshold validity;
 //! - [`polynomial`]: piecewise polynomial trajectories in the unconstrained formulation of
 //!   Richter et al.;
+//! - [`flatness`]: the multirotor attitude from acceleration and yaw (differential flatness);
 //! - [`lbfgs`]: the L-BFGS minimiser used by the trajectory optimisation;
 //! - [`trajopt`]: trajectory optimisation with dynamic, collision and information costs through
 //!   differential flatness.
@@ -13,6 +14,7 @@
 pub mod collision;
 pub mod error;
 pub mod esdf;
+pub mod flatness;
 pub mod lbfgs;
 pub mod mount;
 pub mod polynomial;

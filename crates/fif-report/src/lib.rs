@@ -12,6 +12,7 @@
 pub mod figure;
 pub mod provenance;
 pub mod table;
+pub mod top_view;
 
 pub use figure::{Arrow, Series, box_plot, cumulative, line_chart, quiver_plot};
 pub use provenance::RunInfo;

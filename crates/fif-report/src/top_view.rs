@@ -1,0 +1,331 @@
+//! Top-view (x-y) plan figures for the planning experiments (the paper's Figs. `rrt_r2_a20_top`,
+//! `rrt_vert_top` and the trajectory-optimisation views): obstacle footprints, landmarks, a
+//! thin edge set (e.g. an RRT* tree), coloured point sets (e.g. tree vertices), labelled paths,
+//! heading arrows along them, and start/goal markers, with a legend.
+//!
+//! Written as PNG and SVG through the same drawing code with the bundled font (see
+//! [`crate::figure`]); the files are drawn into temporaries and renamed only on success.
+//!
+//! Obstacles: the caller passes footprints `[x_min, y_min, x_max, y_max]`. Footprints covering
+//! more than [`TopView::max_obstacle_fraction`] of the plotted area (floor, ceiling, the slabs
+//! that cover the whole plan) are skipped, so a scene's box list can be passed unfiltered.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::figure::register_fonts;
+use crate::{ReportError, Result};
+
+/// A heading arrow: from `from` to `to` (plot coordinates), in the colour of path `path`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Heading {
+    /// Index into [`TopView::paths`] whose colour the arrow takes.
+    pub path: usize,
+    /// Tail (x, y).
+    pub from: [f64; 2],
+    /// Tip (x, y).
+    pub to: [f64; 2],
+}
+
+/// Everything a top-view figure shows. Build with [`TopView::new`] and fill the fields.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopView {
+    /// Caption.
+    pub title: String,
+    /// Plotted x range (m).
+    pub x_range: [f64; 2],
+    /// Plotted y range (m).
+    pub y_range: [f64; 2],
+    /// Obstacle footprints `[x_min, y_min, x_max, y_max]`, drawn filled grey.
+    pub obstacles: Vec<[f64; 4]>,
+    /// Footprints larger than this fraction of the plotted area are not drawn (default 0.5).
+    pub max_obstacle_fraction: f64,
+    /// Landmarks (x, y), drawn as small blue dots.
+    pub landmarks: Vec<[f64; 2]>,
+    /// Thin light segments (e.g. the edges of a search tree).
+    pub edges: Vec<[[f64; 2]; 2]>,
+    /// Labelled point sets (e.g. tree vertices), each in its own palette colour, small dots.
+    pub point_sets: Vec<(String, Vec<[f64; 2]>)>,
+    /// Labelled polylines (e.g. final paths), each in its own palette colour, drawn thick.
+    pub paths: Vec<(String, Vec<[f64; 2]>)>,
+    /// Heading arrows along the paths (e.g. camera view directions).
+    pub headings: Vec<Heading>,
+    /// Labelled markers (e.g. "start", "goal"), drawn as black-rimmed triangles with the text.
+    pub markers: Vec<(String, [f64; 2])>,
+}
+
+impl TopView {
+    /// An empty view of `[x0, x1] x [y0, y1]`.
+    pub fn new(title: &str, x_range: [f64; 2], y_range: [f64; 2]) -> Self {
+        Self {
+            title: title.into(),
+            x_range,
+            y_range,
+            obstacles: Vec::new(),
+            max_obstacle_fraction: 0.5,
+            landmarks: Vec::new(),
+            edges: Vec::new(),
+            point_sets: Vec::new(),
+            paths: Vec::new(),
+            headings: Vec::new(),
+            markers: Vec::new(),
+        }
+    }
+
+    /// The footprints that are drawn (those not covering more than
+    /// `max_obstacle_fraction` of the plotted area).
+    pub fn drawn_obstacles(&self) -> Vec<[f64; 4]> {
+        let area = (self.x_range[1] - self.x_range[0]) * (self.y_range[1] - self.y_range[0]);
+        self.obstacles
+            .iter()
+            .copied()
+            .filter(|o| {
+                let a = (o[2] - o[0]).abs() * (o[3] - o[1]).abs();
+                o.iter().all(|v| v.is_finite()) && a <= self.max_obstacle_fraction * area
+            })
+            .collect()
+    }
+}
+
+/// Colour of path/point set `i` (plotters' 99-colour palette, skipping its first pale entries).
+fn colour(i: usize) -> RGBAColor {
+    Palette99::pick(i).to_rgba()
+}
+
+fn s<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+fn finite2(p: &[f64; 2]) -> bool {
+    p[0].is_finite() && p[1].is_finite()
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    v: &TopView,
+) -> std::result::Result<(), String> {
+    root.fill(&WHITE).map_err(s)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&v.title, ("sans-serif", 20))
+        .margin(14)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(v.x_range[0]..v.x_range[1], v.y_range[0]..v.y_range[1])
+        .map_err(s)?;
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(s)?;
+    let grey = RGBColor(150, 150, 150);
+    chart
+        .draw_series(
+            v.drawn_obstacles()
+                .into_iter()
+                .map(|o| Rectangle::new([(o[0], o[1]), (o[2], o[3])], grey.mix(0.6).filled())),
+        )
+        .map_err(s)?;
+    chart
+        .draw_series(
+            v.landmarks
+                .iter()
+                .filter(|p| finite2(p))
+                .map(|p| Circle::new((p[0], p[1]), 1, RGBColor(40, 90, 200).mix(0.7).filled())),
+        )
+        .map_err(s)?;
+    chart
+        .draw_series(
+            v.edges
+                .iter()
+                .filter(|e| finite2(&e[0]) && finite2(&e[1]))
+                .map(|e| {
+                    PathElement::new(
+                        vec![(e[0][0], e[0][1]), (e[1][0], e[1][1])],
+                        RGBColor(120, 120, 120).mix(0.35).stroke_width(1),
+                    )
+                }),
+        )
+        .map_err(s)?;
+    let n_paths = v.paths.len();
+    for (i, (name, pts)) in v.point_sets.iter().enumerate() {
+        let c = colour(n_paths + i);
+        chart
+            .draw_series(
+                pts.iter()
+                    .filter(|p| finite2(p))
+                    .map(move |p| Circle::new((p[0], p[1]), 2, c.mix(0.7).filled())),
+            )
+            .map_err(s)?
+            .label(name.clone())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+    }
+    for (i, (name, pts)) in v.paths.iter().enumerate() {
+        let c = colour(i);
+        let line: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|p| finite2(p))
+            .map(|p| (p[0], p[1]))
+            .collect();
+        chart
+            .draw_series(LineSeries::new(line.clone(), c.stroke_width(3)))
+            .map_err(s)?
+            .label(name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3)));
+        chart
+            .draw_series(line.into_iter().map(|p| Circle::new(p, 3, c.filled())))
+            .map_err(s)?;
+    }
+    chart
+        .draw_series(
+            v.headings
+                .iter()
+                .filter(|h| finite2(&h.from) && finite2(&h.to))
+                .map(|h| {
+                    PathElement::new(
+                        vec![(h.from[0], h.from[1]), (h.to[0], h.to[1])],
+                        colour(h.path).stroke_width(2),
+                    )
+                }),
+        )
+        .map_err(s)?;
+    for (name, p) in v.markers.iter().filter(|m| finite2(&m.1)) {
+        let (x, y) = (p[0], p[1]);
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (x, y),
+                9,
+                BLACK.filled(),
+            )))
+            .map_err(s)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                name.clone(),
+                (x, y),
+                ("sans-serif", 15).into_font().color(&BLACK),
+            )))
+            .map_err(s)?;
+    }
+    if !v.paths.is_empty() || !v.point_sets.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(s)?;
+    }
+    root.present().map_err(s)
+}
+
+/// Pixel size: the plan's aspect ratio at 1000 px width (clamped to 400-1000 px height) plus
+/// room for the axes and the caption.
+fn size(v: &TopView) -> (u32, u32) {
+    let w = (v.x_range[1] - v.x_range[0]).abs().max(1e-9);
+    let h = (v.y_range[1] - v.y_range[0]).abs();
+    let ph = (900.0 * h / w).clamp(400.0, 1000.0) as u32;
+    (1000, ph + 110)
+}
+
+/// A temporary sibling keeping the real extension last: `dir/.name.tmpPID.ext`.
+fn tmp_of(p: &Path) -> PathBuf {
+    let name = p
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = p
+        .extension()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    p.with_file_name(format!(".{name}.tmp{}.{ext}", std::process::id()))
+}
+
+/// Draws `view` into `stem.png` and `stem.svg` (the extension is appended, so dotted stems are
+/// kept whole) and returns the two paths. Errors (bad ranges, I/O, drawing) name the file; no
+/// partial image is left behind.
+pub fn top_view(stem: &Path, view: &TopView) -> Result<Vec<PathBuf>> {
+    register_fonts();
+    let png = PathBuf::from(format!("{}.png", stem.display()));
+    let svg = PathBuf::from(format!("{}.svg", stem.display()));
+    let fig_err = |p: &Path, why: String| ReportError::Figure {
+        path: p.display().to_string(),
+        why,
+    };
+    let ok_range = |r: [f64; 2]| r[0].is_finite() && r[1].is_finite() && r[1] > r[0];
+    if !ok_range(view.x_range) || !ok_range(view.y_range) {
+        return Err(fig_err(
+            &png,
+            format!("bad plot ranges {:?} x {:?}", view.x_range, view.y_range),
+        ));
+    }
+    if let Some(dir) = stem.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| ReportError::Io {
+            path: dir.display().to_string(),
+            why: e.to_string(),
+        })?;
+    }
+    let dims = size(view);
+    let (tp, ts) = (tmp_of(&png), tmp_of(&svg));
+    {
+        let root = BitMapBackend::new(&tp, dims).into_drawing_area();
+        if let Err(why) = draw(root, view) {
+            let _ = std::fs::remove_file(&tp);
+            return Err(fig_err(&png, why));
+        }
+    }
+    {
+        let root = SVGBackend::new(&ts, dims).into_drawing_area();
+        if let Err(why) = draw(root, view) {
+            let _ = std::fs::remove_file(&ts);
+            let _ = std::fs::remove_file(&tp);
+            return Err(fig_err(&svg, why));
+        }
+    }
+    std::fs::rename(&tp, &png).map_err(|e| fig_err(&png, e.to_string()))?;
+    std::fs::rename(&ts, &svg).map_err(|e| fig_err(&svg, e.to_string()))?;
+    Ok(vec![png, svg])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn top_views_are_written_and_slabs_are_skipped() {
+        let dir = std::env::temp_dir().join(format!("fif-report-top-{}", std::process::id()));
+        let mut v = TopView::new("plan", [0.0, 50.0], [0.0, 30.0]);
+        v.obstacles = vec![[-0.3, -0.3, 50.3, 30.3], [6.0, 4.0, 44.0, 5.0]];
+        assert_eq!(v.drawn_obstacles(), vec![[6.0, 4.0, 44.0, 5.0]]);
+        v.landmarks = vec![[1.0, 1.0], [f64::NAN, 2.0]];
+        v.edges = vec![[[1.0, 1.0], [2.0, 2.0]]];
+        v.point_sets = vec![("vertices".into(), vec![[3.0, 3.0]])];
+        v.paths = vec![(
+            "GP-det".into(),
+            vec![[2.0, 2.0], [20.0, 20.0], [45.0, 25.0]],
+        )];
+        v.headings = vec![Heading {
+            path: 0,
+            from: [2.0, 2.0],
+            to: [3.0, 2.0],
+        }];
+        v.markers = vec![("start".into(), [2.0, 2.0]), ("goal".into(), [45.0, 25.0])];
+        let files = top_view(&dir.join("rrt_top.v1"), &v).expect("drawn");
+        assert_eq!(files.len(), 2);
+        let png = std::fs::read(&files[0]).expect("png");
+        assert_eq!(&png[1..4], b"PNG");
+        let svg = std::fs::read_to_string(&files[1]).expect("svg");
+        assert!(svg.contains("GP-det") && svg.contains("goal"));
+        assert!(files[1].ends_with("rrt_top.v1.svg"));
+        // A degenerate range is an error, with nothing written.
+        let bad = TopView::new("bad", [1.0, 1.0], [0.0, 1.0]);
+        assert!(top_view(&dir.join("bad"), &bad).is_err());
+        assert!(!dir.join("bad.png").exists());
+        std::fs::remove_dir_all(&dir).expect("cleanup");
+    }
+}
