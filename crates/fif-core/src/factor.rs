@@ -17,6 +17,10 @@ use crate::sym6::SYM6_LEN;
 use crate::visibility::{VisibilityApprox, VisibilityModel};
 use crate::{Point3, Vector3};
 
+/// Below this many admitted landmarks the information factor is accumulated as outer products
+/// whatever `N_v` (a GEMM with so few inner columns gains nothing).
+pub const GEMM_MIN_LANDMARKS: usize = 8;
+
 /// Which positional factor a field stores.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -123,7 +127,10 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
     let [ux, uy, uz] = &scratch.u;
     model.positional_samples_batch(&ux[..l], &uy[..l], &uz[..l], &mut scratch.samples, ld);
     match kind {
-        FactorKind::Information if n <= OUTER_PRODUCT_MAX_COMPONENTS => {
+        // Few admitted landmarks: the outer products too (nalgebra's GEMM falls back to a
+        // strided GEMV below 6 inner columns, which crashed on these views; see
+        // tests/regression_few_admitted_landmarks.rs).
+        FactorKind::Information if n <= OUTER_PRODUCT_MAX_COMPONENTS || l <= GEMM_MIN_LANDMARKS => {
             let samples = &scratch.samples;
             crate::simd::dispatch(
                 #[inline(always)]

@@ -192,7 +192,20 @@ fn main() -> std::process::ExitCode {
             let cache = dir.join("localization.csv");
             let marker = dir.join("localization.key");
             let fresh = std::fs::read_to_string(&marker).ok().as_deref() == Some(key.as_str());
-            let result = if fresh && cache.exists() {
+            // A planner that found no path writes a header only: no views to localize.
+            let no_path = String::from_utf8_lossy(&text)
+                .lines()
+                .filter(|l| !l.trim().is_empty())
+                .count()
+                <= 1;
+            let result = if no_path {
+                RunResult {
+                    registered: vec![],
+                    inliers: vec![],
+                    position_error: vec![],
+                    rotation_error: vec![],
+                }
+            } else if fresh && cache.exists() {
                 let t = Table::read_csv(&cache).map_err(fe)?;
                 RunResult {
                     registered: t

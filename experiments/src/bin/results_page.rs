@@ -543,7 +543,7 @@ fn planning_section(dir: &Path) -> String {
             s.push_str(
                 "### Localization failure rate of the RRT* paths (Table `tb:rrt_fail_rate`)\n\n",
             );
-            s.push_str("Failure: not registered, or error above 0.5 m / 10 deg. Ours, then the paper's in parentheses (X: the paper's RRT* found no path; -: not run here).\n\n");
+            s.push_str("Failure: not registered, or error above 0.5 m / 10 deg. Ours, then the paper's in parentheses (X: RRT* found no path; -: not run here).\n\n");
             s.push_str("| set | cfg. |");
             for m in PLANNING_MAPS {
                 let _ = write!(s, " {m} |");
@@ -558,6 +558,7 @@ fn planning_section(dir: &Path) -> String {
                 strs(loc, "map"),
                 nums(loc, "failure_rate_pct"),
             );
+            let views = nums(loc, "views");
             for (set, cfg, paper) in PAPER_RRT_FAIL {
                 let _ = write!(s, "| {set} | {cfg} |");
                 for (k, map) in PLANNING_MAPS.iter().enumerate() {
@@ -565,7 +566,13 @@ fn planning_section(dir: &Path) -> String {
                         .find(|&i| {
                             p[i] == "rrt" && c[i] == cfg && l[i] == set && slug(&m[i]) == *map
                         })
-                        .map(|i| format!("{:.0}%", r[i]))
+                        .map(|i| {
+                            if views.get(i).is_some_and(|v| *v > 0.0) {
+                                format!("{:.0}%", r[i])
+                            } else {
+                                "X".to_string()
+                            }
+                        })
                         .unwrap_or_else(|| "-".into());
                     let theirs = paper[k].map_or("X".to_string(), |v| format!("{v:.0}%"));
                     let _ = write!(s, " {ours} ({theirs}) |");

@@ -168,6 +168,34 @@ impl StateValidity for Validity<'_> {
     }
 }
 
+/// The configured state if valid, else the same position with the valid yaw (10 deg steps) of
+/// largest information: a start or goal may face any direction, and the configured heading may
+/// look at a feature-poor wall for one map and not another. Unchanged when no yaw is valid.
+fn localizable_yaw(validity: &Validity<'_>, state: State) -> State {
+    if validity.is_valid(&state.position, state.yaw) {
+        return state;
+    }
+    let mut best: Option<(f64, f64)> = None;
+    for k in 0..36 {
+        let yaw = state.yaw + (k as f64 * 10.0).to_radians();
+        if !validity.is_valid(&state.position, yaw) {
+            continue;
+        }
+        let camera = validity.mount.camera_pose_level(&state.position, yaw);
+        let v = validity.map.info(&camera).unwrap_or(f64::NEG_INFINITY);
+        if best.is_none_or(|(b, _)| v > b) {
+            best = Some((v, yaw));
+        }
+    }
+    match best {
+        Some((_, yaw)) => State {
+            position: state.position,
+            yaw: yaw.rem_euclid(std::f64::consts::TAU),
+        },
+        None => state,
+    }
+}
+
 /// One summary row (also stored in `done.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct Row {
@@ -573,6 +601,10 @@ fn main() -> std::process::ExitCode {
                         info_ns: AtomicU64::new(0),
                         info_n: AtomicU64::new(0),
                     };
+                    let (start, goal) = (
+                        localizable_yaw(&validity, start),
+                        localizable_yaw(&validity, goal),
+                    );
                     let row = match plan(&cfg.rrt, &validity, start, goal) {
                         Ok(result) => {
                             write_run(&dir, &result, &validity, world, sg, map, window_s)?
