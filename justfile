@@ -89,9 +89,9 @@ plan-eval *ARGS: setup
 # The whole pipeline, resumable (stages already up to date are skipped; `--force` reruns, `--only a,b` picks).
 reproduce *ARGS: setup
     cargo build --release --workspace --bins
-    target/release/reproduce {{ARGS}}
+    cargo run --release -p fif-experiments --bin reproduce -- {{ARGS}}
 
 # The CI-sized pipeline (under 15 minutes on 2 cores); overwrites results/ and figures/ with CI-sized output.
 reproduce-quick *ARGS: setup
     cargo build --release --workspace --bins
-    target/release/reproduce --quick {{ARGS}}
+    cargo run --release -p fif-experiments --bin reproduce -- --quick {{ARGS}}

@@ -398,6 +398,9 @@ pub fn fit_gp(a: FitGpArgs) -> CliResult<()> {
     let t0 = Instant::now();
     let report = fif_gp::fit(&config, Some(&cb)).map_err(|e| e.to_string())?;
     pb.finish_and_clear();
+    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", shown(dir)))?;
+    }
     fif_gp::write_params(&a.out, &report.params).map_err(|e| e.to_string())?;
     println!(
         "N_s {}: length scale {:.4} (p25 {:.4}, p75 {:.4}), variance {:.4} (p25 {:.4}, p75 {:.4}) over {} landmarks (seed {}), {} jittered, {} at a search bound, max |grad| {:.1e}, {:.1} s -> {}",

@@ -44,7 +44,7 @@ impl Default for Config {
             ],
             scene_seed: 0,
             colmap_seed: 0,
-            trajopt_stride: 5,
+            trajopt_stride: 10,
             max_position_m: 0.5,
             max_rotation_deg: 10.0,
             registration: RegistrationOptions::default(),
