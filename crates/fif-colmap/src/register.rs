@@ -82,10 +82,28 @@ impl Registration {
     /// A localization failure by the authors' rule: not registered, or error beyond
     /// `max_position_m` / `max_rotation_deg` (0.5 m / 10 deg in the paper).
     pub fn is_failure(&self, max_position_m: f64, max_rotation_deg: f64) -> bool {
-        !self.registered
-            || !(self.position_error_m <= max_position_m)
-            || !(self.rotation_error_deg <= max_rotation_deg)
+        is_failure(
+            self.registered,
+            self.position_error_m,
+            self.rotation_error_deg,
+            max_position_m,
+            max_rotation_deg,
+        )
     }
+}
+
+/// The authors' failure rule on plain numbers: not registered, or an error beyond the
+/// thresholds (a `NaN` error is a failure).
+pub fn is_failure(
+    registered: bool,
+    position_error_m: f64,
+    rotation_error_deg: f64,
+    max_position_m: f64,
+    max_rotation_deg: f64,
+) -> bool {
+    !registered
+        || !(position_error_m <= max_position_m)
+        || !(rotation_error_deg <= max_rotation_deg)
 }
 
 /// Position (m) and rotation (deg) error of `estimate` against `truth`.

@@ -31,6 +31,9 @@ struct Config {
     trajopt_stride: usize,
     max_position_m: f64,
     max_rotation_deg: f64,
+    /// Summarise only the runs already localized (their cache is fresh) and skip the rest: for
+    /// a partial table after an interrupted run.
+    cached_only: bool,
     registration: RegistrationOptions,
 }
 
@@ -47,6 +50,7 @@ impl Default for Config {
             trajopt_stride: 10,
             max_position_m: 0.5,
             max_rotation_deg: 10.0,
+            cached_only: false,
             registration: RegistrationOptions::default(),
         }
     }
@@ -62,10 +66,29 @@ struct PlannedRun {
     poses_file: PathBuf,
 }
 
+/// The `(config, landmarks, map slug)` of the planner's latest run (its `summary.csv`), or
+/// None when it has no summary: stale run folders of an earlier, different run are left out.
+fn latest_runs(root: &Path) -> Option<std::collections::HashSet<(String, String, String)>> {
+    let t = Table::read_csv(&root.join("summary.csv")).ok()?;
+    let (c, l, m) = (
+        t.str_column("config").ok()?,
+        t.str_column("landmarks").ok()?,
+        t.str_column("map").ok()?,
+    );
+    Some(
+        c.into_iter()
+            .zip(l)
+            .zip(m)
+            .map(|((c, l), m)| (c, l, m.to_lowercase().replace(' ', "-")))
+            .collect(),
+    )
+}
+
 fn find_runs(root: &Path, out: &mut Vec<PlannedRun>) -> Result<(), String> {
     if !root.exists() {
         return Ok(());
     }
+    let latest = latest_runs(root);
     let planner = root
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -92,6 +115,10 @@ fn find_runs(root: &Path, out: &mut Vec<PlannedRun>) -> Result<(), String> {
                         p.display(),
                         root.display()
                     ));
+                }
+                let key = (rel[0].clone(), rel[1].clone(), rel[2].clone());
+                if latest.as_ref().is_some_and(|set| !set.contains(&key)) {
+                    continue;
                 }
                 out.push(PlannedRun {
                     planner: planner.clone(),
@@ -124,9 +151,13 @@ struct RunResult {
 impl RunResult {
     /// The authors' rule: not registered, or beyond the position / rotation thresholds.
     fn is_failure(&self, i: usize, cfg: &Config) -> bool {
-        !self.registered[i]
-            || !(self.position_error[i] <= cfg.max_position_m)
-            || !(self.rotation_error[i] <= cfg.max_rotation_deg)
+        fif_colmap::register::is_failure(
+            self.registered[i],
+            self.position_error[i],
+            self.rotation_error[i],
+            cfg.max_position_m,
+            cfg.max_rotation_deg,
+        )
     }
 }
 
@@ -205,6 +236,9 @@ fn main() -> std::process::ExitCode {
                     position_error: vec![],
                     rotation_error: vec![],
                 }
+            } else if cfg.cached_only && !(fresh && cache.exists()) {
+                pb.inc(1);
+                continue;
             } else if fresh && cache.exists() {
                 let t = Table::read_csv(&cache).map_err(fe)?;
                 RunResult {
