@@ -150,6 +150,40 @@ impl PlanningWorld {
         })
     }
 
+    /// The worlds of named landmark files `(name, path)`. A missing file is an error unless
+    /// `stand_in = Some((n, seed))`, which puts a loudly announced [`PlanningWorld::stand_in`]
+    /// under that name instead; the second list names the sets that are stand-ins.
+    pub fn load_sets(
+        scene_seed: u64,
+        sets: &[(&str, &Path)],
+        stand_in: Option<(usize, u64)>,
+    ) -> Result<(Vec<Self>, Vec<String>), String> {
+        let (mut worlds, mut stand_ins) = (Vec::new(), Vec::new());
+        for &(name, path) in sets {
+            if path.exists() {
+                worlds.push(Self::load(scene_seed, path, name)?);
+            } else if let Some((n, seed)) = stand_in {
+                println!(
+                    "WARNING: {} not found: using a STAND-IN landmark set ({n} points on textured \
+                     surfaces) under the name '{name}' (allow_stand_in = true); these are NOT the \
+                     COLMAP landmarks",
+                    path.display()
+                );
+                let mut w = Self::stand_in(scene_seed, n, seed);
+                w.name = name.into();
+                stand_ins.push(name.to_string());
+                worlds.push(w);
+            } else {
+                return Err(format!(
+                    "landmark set '{name}': {} not found (run `just map-warehouse`, or set \
+                     allow_stand_in = true for a stand-in set)",
+                    path.display()
+                ));
+            }
+        }
+        Ok((worlds, stand_ins))
+    }
+
     /// A stand-in landmark set for tests and for runs without a COLMAP map: `n` points on
     /// textured (not plain) surfaces of the warehouse of `scene_seed`, hit by rays cast from
     /// random free positions 1-4 m high at 0.5-15 m, each with the direction back to its ray's
@@ -485,18 +519,9 @@ fn factor_kind(metric: Metric) -> FactorKind {
     }
 }
 
-/// FNV-1a over bytes, as 16 hex digits: the cache key of configs and builds.
+/// The cache key of configs and builds (FNV-1a over the parts, 16 hex digits).
 pub fn content_hash(parts: &[&[u8]]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for p in parts {
-        for &b in *p {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-        h ^= 0xff;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    fif_colmap::content_key(parts)
 }
 
 /// The hash of any serialisable config (its JSON form): for `done.json` resume markers.

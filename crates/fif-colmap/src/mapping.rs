@@ -62,6 +62,26 @@ impl Default for MappingConfig {
     }
 }
 
+impl MappingConfig {
+    /// A survey of the small room (`fif_scene::Scene::room`): a 2 m grid at 1.4 m height with 6
+    /// headings, pairs within 4 m and 75 deg (36 views, ~1 min on 2 cores).
+    pub fn room() -> Self {
+        Self {
+            spacing: 2.0,
+            heights: vec![1.4],
+            headings: 6,
+            pitch_deg: -10.0,
+            clearance: 0.4,
+            wall_margin: 1.0,
+            rows: Vec::new(),
+            pair_max_distance: 4.0,
+            pair_max_angle_deg: 75.0,
+            max_features: 4096,
+            threads: 2,
+        }
+    }
+}
+
 /// A level camera at `position` looking along heading `yaw` (rad, about world z), pitched by
 /// `pitch` (rad, positive up), image y pointing down.
 pub fn heading_pose(position: Vector3, yaw: f64, pitch: f64) -> Pose {

@@ -20,19 +20,7 @@ struct Mapped {
 }
 
 fn room_config() -> MappingConfig {
-    MappingConfig {
-        spacing: 2.0,
-        heights: vec![1.4],
-        headings: 6,
-        pitch_deg: -10.0,
-        clearance: 0.4,
-        wall_margin: 1.0,
-        rows: Vec::new(),
-        pair_max_distance: 4.0,
-        pair_max_angle_deg: 75.0,
-        max_features: 4096,
-        threads: 2,
-    }
+    MappingConfig::room()
 }
 
 fn mapped() -> Option<&'static Mapped> {

@@ -485,37 +485,17 @@ fn main() -> std::process::ExitCode {
         let window_s = cfg.tree_window_fraction * budget;
 
         // Worlds (landmark sets).
-        let mut stand_ins = Vec::new();
-        let mut worlds = Vec::new();
-        for set in &cfg.landmark_sets {
-            if set.path.exists() {
-                worlds.push(PlanningWorld::load(cfg.scene_seed, &set.path, &set.name)?);
-            } else if cfg.allow_stand_in {
-                println!(
-                    "WARNING: {} not found: using a STAND-IN landmark set ({} points on textured \
-                     surfaces) under the name '{}' (allow_stand_in = true); these are NOT the \
-                     COLMAP landmarks",
-                    set.path.display(),
-                    cfg.stand_in_landmarks,
-                    set.name
-                );
-                let mut w = PlanningWorld::stand_in(
-                    cfg.scene_seed,
-                    cfg.stand_in_landmarks,
-                    cfg.stand_in_seed,
-                );
-                w.name = set.name.clone();
-                stand_ins.push(set.name.clone());
-                worlds.push(w);
-            } else {
-                return Err(format!(
-                    "landmark set '{}': {} not found (run `just map-warehouse`, or set \
-                     allow_stand_in = true for a stand-in set)",
-                    set.name,
-                    set.path.display()
-                ));
-            }
-        }
+        let sets: Vec<(&str, &std::path::Path)> = cfg
+            .landmark_sets
+            .iter()
+            .map(|s| (s.name.as_str(), s.path.as_path()))
+            .collect();
+        let (worlds, stand_ins) = PlanningWorld::load_sets(
+            cfg.scene_seed,
+            &sets,
+            cfg.allow_stand_in
+                .then_some((cfg.stand_in_landmarks, cfg.stand_in_seed)),
+        )?;
         if let serde_json::Value::Object(m) = &mut info.config {
             m.insert("stand_in_used".into(), serde_json::json!(stand_ins));
         }
