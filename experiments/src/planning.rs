@@ -122,6 +122,16 @@ impl MapVariant {
     }
 }
 
+/// A named landmark file of a planning config (the COLMAP export of `map_warehouse`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LandmarkSet {
+    /// The set's name (`r2-a20`).
+    pub name: String,
+    /// Its CSV (`x,y,z,view_x,view_y,view_z,...`).
+    pub path: PathBuf,
+}
+
 /// The scene and a landmark set with the landmarks' average view directions.
 #[derive(Debug, Clone)]
 pub struct PlanningWorld {
@@ -150,16 +160,17 @@ impl PlanningWorld {
         })
     }
 
-    /// The worlds of named landmark files `(name, path)`. A missing file is an error unless
+    /// The worlds of named landmark files. A missing file is an error unless
     /// `stand_in = Some((n, seed))`, which puts a loudly announced [`PlanningWorld::stand_in`]
     /// under that name instead; the second list names the sets that are stand-ins.
     pub fn load_sets(
         scene_seed: u64,
-        sets: &[(&str, &Path)],
+        sets: &[LandmarkSet],
         stand_in: Option<(usize, u64)>,
     ) -> Result<(Vec<Self>, Vec<String>), String> {
         let (mut worlds, mut stand_ins) = (Vec::new(), Vec::new());
-        for &(name, path) in sets {
+        for LandmarkSet { name, path } in sets {
+            let name = name.as_str();
             if path.exists() {
                 worlds.push(Self::load(scene_seed, path, name)?);
             } else if let Some((n, seed)) = stand_in {

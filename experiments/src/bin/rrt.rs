@@ -15,13 +15,14 @@
 //! `rrt_vert_edges`); `memory.{csv,parquet}` compares the fields' bytes with the ESDF's
 //! (Table `tb:plan_sim_spec`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use clap::Parser;
 use fif_experiments::planning::{
-    MapBuildSpec, MapVariant, PlanningMap, PlanningWorld, build_planning_maps, config_hash,
+    LandmarkSet, MapBuildSpec, MapVariant, PlanningMap, PlanningWorld, build_planning_maps,
+    config_hash,
 };
 use fif_experiments::{CommonArgs, load_config, run, write_summary};
 use fif_plan::CameraMount;
@@ -32,14 +33,6 @@ use fif_report::top_view::{Heading, TopView, top_view};
 use fif_report::{RunInfo, Series, Table, line_chart};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-
-/// A landmark set: a name and the COLMAP landmark CSV.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct LandmarkSet {
-    name: String,
-    path: PathBuf,
-}
 
 /// A start/goal configuration: states as `[x, y, z, yaw_deg]`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -485,14 +478,9 @@ fn main() -> std::process::ExitCode {
         let window_s = cfg.tree_window_fraction * budget;
 
         // Worlds (landmark sets).
-        let sets: Vec<(&str, &std::path::Path)> = cfg
-            .landmark_sets
-            .iter()
-            .map(|s| (s.name.as_str(), s.path.as_path()))
-            .collect();
         let (worlds, stand_ins) = PlanningWorld::load_sets(
             cfg.scene_seed,
-            &sets,
+            &cfg.landmark_sets,
             cfg.allow_stand_in
                 .then_some((cfg.stand_in_landmarks, cfg.stand_in_seed)),
         )?;

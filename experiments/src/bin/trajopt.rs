@@ -16,12 +16,13 @@
 //! for the first configuration), `traj_opt_viz_<config>` per configuration, and
 //! `traj_opt_convergence` (cost over iterations).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use clap::Parser;
 use fif_experiments::planning::{
-    MapBuildSpec, MapVariant, PlanningMap, PlanningWorld, build_planning_maps, config_hash,
+    LandmarkSet, MapBuildSpec, MapVariant, PlanningMap, PlanningWorld, build_planning_maps,
+    config_hash,
 };
 use fif_experiments::{CommonArgs, load_config, run, write_summary};
 use fif_plan::CameraMount;
@@ -34,14 +35,6 @@ use fif_report::{RunInfo, Series, Table, line_chart};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// A landmark set: a name and the COLMAP landmark CSV.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct LandmarkSet {
-    name: String,
-    path: PathBuf,
-}
 
 /// A start/goal configuration: rest states `[x, y, z, yaw_deg]`, optional joint positions for
 /// the initial guess.
@@ -470,14 +463,9 @@ fn main() -> std::process::ExitCode {
         };
 
         // Worlds (landmark sets).
-        let sets: Vec<(&str, &std::path::Path)> = cfg
-            .landmark_sets
-            .iter()
-            .map(|s| (s.name.as_str(), s.path.as_path()))
-            .collect();
         let (worlds, stand_ins) = PlanningWorld::load_sets(
             cfg.scene_seed,
-            &sets,
+            &cfg.landmark_sets,
             cfg.allow_stand_in
                 .then_some((cfg.stand_in_landmarks, cfg.stand_in_seed)),
         )?;
