@@ -363,7 +363,7 @@ impl LatticeSelection {
                 }
             });
         Self {
-            lattice: lattice.clone(),
+            lattice: *lattice,
             n_landmarks: n,
             bits,
             fallback: selector,
@@ -686,7 +686,7 @@ pub fn build_planning_maps(
                         let field = Field::build(
                             model,
                             kind,
-                            lattice.clone(),
+                            lattice,
                             &world.landmarks,
                             sel,
                             BuildOptions::default(),

@@ -692,3 +692,26 @@ fn demo_runs_and_writes_its_files() {
         assert!(d.path(f).exists(), "{f}");
     }
 }
+
+/// Regression: `fif fit-gp --out results/gp/gp_70.json` on a fresh clone failed because
+/// `results/gp/` did not exist (the first cold CI run of `just reproduce --quick` stopped there).
+#[test]
+fn regression_fit_gp_creates_its_output_folder() {
+    let d = Dir::new("fitgp");
+    let out = d.path("new/nested/gp.json");
+    let (ok, stdout, stderr) = fif(&[
+        "fit-gp",
+        "--samples",
+        "30",
+        "--landmarks",
+        "20",
+        "--out",
+        s(&out),
+    ]);
+    assert!(ok, "fit-gp failed: {stdout}\n{stderr}");
+    let params: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(params["n_samples"], 30, "{params}");
+    let ell = params["length_scale"].as_f64().unwrap();
+    assert!(ell.is_finite() && ell > 0.0, "{params}");
+}

@@ -30,6 +30,19 @@ pub fn open(seed: u64) -> Result<Bridge> {
     Bridge::open(PythonEnv::locate()?, seed, true)
 }
 
+/// The camera as the Python bridge takes it: `[fx, fy, cx, cy, width, height]` (a COLMAP
+/// PINHOLE camera; see `_pycolmap_camera` in `python/fif_colmap_bridge.py`).
+pub(crate) fn bridge_camera(camera: &PinholeCamera) -> [f64; 6] {
+    [
+        camera.fx,
+        camera.fy,
+        camera.cx,
+        camera.cy,
+        camera.width,
+        camera.height,
+    ]
+}
+
 /// The row-major 3x4 `[R_cw | t_cw]` of a `T_wc` pose.
 pub fn cam_from_world_rows(pose: &Pose) -> Vec<f64> {
     let r = pose.rotation.inverse();

@@ -260,14 +260,7 @@ pub fn map_from_known_poses(
         pairs.len()
     ));
     let t1 = Instant::now();
-    let cam = [
-        camera.fx,
-        camera.fy,
-        camera.cx,
-        camera.cy,
-        camera.width,
-        camera.height,
-    ];
+    let cam = crate::bridge_camera(camera);
     let raw: RawModel = bridge.call_json(
         "mapping",
         "map_known_poses",

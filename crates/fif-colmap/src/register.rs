@@ -101,9 +101,11 @@ pub fn is_failure(
     max_position_m: f64,
     max_rotation_deg: f64,
 ) -> bool {
+    // A NaN error (no estimate) is a failure too.
+    let within = |e: f64, max: f64| e.partial_cmp(&max).is_some_and(|o| o.is_le());
     !registered
-        || !(position_error_m <= max_position_m)
-        || !(rotation_error_deg <= max_rotation_deg)
+        || !within(position_error_m, max_position_m)
+        || !within(rotation_error_deg, max_rotation_deg)
 }
 
 /// Position (m) and rotation (deg) error of `estimate` against `truth`.
@@ -141,14 +143,7 @@ pub fn register_images(
             why: "one pose per image".into(),
         });
     }
-    let cam = [
-        camera.fx,
-        camera.fy,
-        camera.cx,
-        camera.cy,
-        camera.width,
-        camera.height,
-    ];
+    let cam = crate::bridge_camera(camera);
     let mut out = Vec::with_capacity(images.len());
     for (chunk, gts) in images
         .chunks(opts.batch.max(1))

@@ -21,7 +21,7 @@ fn gp_information_field_with_one_to_a_few_landmarks_per_point() {
     let field: Field = Field::build(
         gp.clone(),
         FactorKind::Information,
-        lattice.clone(),
+        lattice,
         &landmarks,
         &selector,
         BuildOptions::default(),

@@ -52,7 +52,7 @@ pub fn image_size(camera: &PinholeCamera) -> Result<(u32, u32), RenderError> {
         .validate()
         .map_err(|e| RenderError::Camera(e.to_string()))?;
     let whole = |name: &str, v: f64| {
-        if v.fract() == 0.0 && v >= 1.0 && v <= 65535.0 {
+        if v.fract() == 0.0 && (1.0..=65535.0).contains(&v) {
             Ok(v as u32)
         } else {
             Err(RenderError::Camera(format!(

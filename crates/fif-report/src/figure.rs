@@ -51,20 +51,6 @@ pub struct Arrow {
 
 const SIZE: (u32, u32) = (900, 620);
 
-/// A temporary sibling that keeps the real extension last (plotters picks the image format from
-/// it): `dir/.stem.tmpPID.png`.
-fn tmp_of(p: &Path) -> PathBuf {
-    let stem = p
-        .file_stem()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = p
-        .extension()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    p.with_file_name(format!(".{stem}.tmp{}.{ext}", std::process::id()))
-}
-
 /// Draws with `$draw` (a closure taking a `DrawingArea`) into `$stem.png` and `$stem.svg`.
 macro_rules! render_both {
     ($stem:expr, $draw:expr) => {{
@@ -79,7 +65,7 @@ macro_rules! render_both {
         // Append (not replace) the extension: stems such as `sim_viz_Q-I-0.5` contain dots.
         let png = PathBuf::from(format!("{}.png", stem.display()));
         let svg = PathBuf::from(format!("{}.svg", stem.display()));
-        let (tp, ts) = (tmp_of(&png), tmp_of(&svg));
+        let (tp, ts) = (crate::tmp_sibling(&png), crate::tmp_sibling(&svg));
         let fig_err = |p: &Path, why: String| ReportError::Figure {
             path: p.display().to_string(),
             why,

@@ -49,3 +49,13 @@ pub enum ReportError {
 
 /// Short alias.
 pub type Result<T> = std::result::Result<T, ReportError>;
+
+/// A temporary sibling of `p` that keeps the real extension last (plotters picks the image
+/// format from it): `dir/.stem.tmpPID.ext`. Figures are drawn there and renamed into place, so
+/// an interrupted run never leaves a half-written image.
+pub(crate) fn tmp_sibling(p: &std::path::Path) -> std::path::PathBuf {
+    let part = |o: Option<&std::ffi::OsStr>| o.map(|n| n.to_string_lossy().into_owned());
+    let stem = part(p.file_stem()).unwrap_or_default();
+    let ext = part(p.extension()).unwrap_or_default();
+    p.with_file_name(format!(".{stem}.tmp{}.{ext}", std::process::id()))
+}

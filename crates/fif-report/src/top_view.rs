@@ -233,19 +233,6 @@ fn size(v: &TopView) -> (u32, u32) {
     (1000, ph + 110)
 }
 
-/// A temporary sibling keeping the real extension last: `dir/.name.tmpPID.ext`.
-fn tmp_of(p: &Path) -> PathBuf {
-    let name = p
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = p
-        .extension()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    p.with_file_name(format!(".{name}.tmp{}.{ext}", std::process::id()))
-}
-
 /// Draws `view` into `stem.png` and `stem.svg` (the extension is appended, so dotted stems are
 /// kept whole) and returns the two paths. Errors (bad ranges, I/O, drawing) name the file; no
 /// partial image is left behind.
@@ -271,7 +258,7 @@ pub fn top_view(stem: &Path, view: &TopView) -> Result<Vec<PathBuf>> {
         })?;
     }
     let dims = size(view);
-    let (tp, ts) = (tmp_of(&png), tmp_of(&svg));
+    let (tp, ts) = (crate::tmp_sibling(&png), crate::tmp_sibling(&svg));
     {
         let root = BitMapBackend::new(&tp, dims).into_drawing_area();
         if let Err(why) = draw(root, view) {

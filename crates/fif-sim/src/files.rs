@@ -154,7 +154,7 @@ pub fn read_landmarks_with_views(path: &Path) -> Result<(Vec<Point3>, Vec<Vector
     for (row, (line, v)) in rows.into_iter().enumerate() {
         let d = Vector3::new(v[3], v[4], v[5]);
         let n = d.norm();
-        if !(n > 1e-12) {
+        if n.is_nan() || n <= 1e-12 {
             return Err(FileError::BadCell {
                 path: p,
                 line,
