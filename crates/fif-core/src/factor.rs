@@ -19,7 +19,21 @@ use crate::{Point3, Vector3};
 
 /// Below this many admitted landmarks the information factor is accumulated as outer products
 /// whatever `N_v` (a GEMM with so few inner columns gains nothing).
+///
+/// It also keeps us off a memory-safety bug: nalgebra 0.35's `gemm` hands any product with a
+/// dimension of 5 or less to a GEMV fallback whose `axcpy` loops over the *memory span* of a
+/// strided column instead of its length (dimforge/nalgebra#1616), reading and writing past the
+/// buffer. Our `S^T` view is strided, so such a product corrupted the heap (a SIGSEGV on the
+/// warehouse's sparse lattice points). On the GEMM path every dimension is above 5.
 pub const GEMM_MIN_LANDMARKS: usize = 8;
+
+/// nalgebra's `SMALL_DIM`: products with a dimension at or below it take the faulty fallback.
+const NALGEBRA_SMALL_DIM: usize = 5;
+const _: () = assert!(
+    GEMM_MIN_LANDMARKS >= NALGEBRA_SMALL_DIM
+        && OUTER_PRODUCT_MAX_COMPONENTS >= NALGEBRA_SMALL_DIM
+        && SYM6_LEN > NALGEBRA_SMALL_DIM
+);
 
 /// Which positional factor a field stores.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -127,9 +141,8 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
     let [ux, uy, uz] = &scratch.u;
     model.positional_samples_batch(&ux[..l], &uy[..l], &uz[..l], &mut scratch.samples, ld);
     match kind {
-        // Few admitted landmarks: the outer products too (nalgebra's GEMM falls back to a
-        // strided GEMV below 6 inner columns, which crashed on these views; see
-        // tests/regression_few_admitted_landmarks.rs).
+        // Few admitted landmarks: the outer products too (see `GEMM_MIN_LANDMARKS` for the
+        // nalgebra bug this also avoids, and tests/regression_few_admitted_landmarks.rs).
         FactorKind::Information if n <= OUTER_PRODUCT_MAX_COMPONENTS || l <= GEMM_MIN_LANDMARKS => {
             let samples = &scratch.samples;
             crate::simd::dispatch(
