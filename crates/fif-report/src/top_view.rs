@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor;
 
 use crate::figure::register_fonts;
 use crate::{ReportError, Result};
@@ -194,8 +195,13 @@ fn draw<DB: DrawingBackend>(
                 }),
         )
         .map_err(s)?;
-    for (name, p) in v.markers.iter().filter(|m| finite2(&m.1)) {
-        let (x, y) = (p[0], p[1]);
+    // Labels in the right quarter of the plot go to the left of their marker, inside the frame.
+    let merged = merge_markers(&v.markers);
+    let (x_lo, x_hi) = (
+        v.x_range[0].min(v.x_range[1]),
+        v.x_range[0].max(v.x_range[1]),
+    );
+    for (name, [x, y]) in merged {
         chart
             .draw_series(std::iter::once(TriangleMarker::new(
                 (x, y),
@@ -203,11 +209,20 @@ fn draw<DB: DrawingBackend>(
                 BLACK.filled(),
             )))
             .map_err(s)?;
+        let left_of_marker = x > x_lo + 0.75 * (x_hi - x_lo);
+        let anchor = if left_of_marker {
+            text_anchor::HPos::Right
+        } else {
+            text_anchor::HPos::Left
+        };
         chart
             .draw_series(std::iter::once(Text::new(
-                name.clone(),
+                format!("  {name}  "),
                 (x, y),
-                ("sans-serif", 15).into_font().color(&BLACK),
+                ("sans-serif", 15)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(text_anchor::Pos::new(anchor, text_anchor::VPos::Center)),
             )))
             .map_err(s)?;
     }
@@ -231,6 +246,23 @@ fn size(v: &TopView) -> (u32, u32) {
     let h = (v.y_range[1] - v.y_range[0]).abs();
     let ph = (900.0 * h / w).clamp(400.0, 1000.0) as u32;
     (1000, ph + 110)
+}
+
+/// Markers at one spot share a triangle and a label: `[("bottom start", p), ("diagonal start",
+/// p)]` becomes `[("bottom start / diagonal start", p)]`. Non-finite markers are dropped.
+fn merge_markers(markers: &[(String, [f64; 2])]) -> Vec<(String, [f64; 2])> {
+    let mut merged: Vec<(String, [f64; 2])> = Vec::new();
+    for (name, p) in markers.iter().filter(|m| finite2(&m.1)) {
+        let same = |q: &[f64; 2]| (q[0] - p[0]).abs() < 1e-9 && (q[1] - p[1]).abs() < 1e-9;
+        match merged.iter_mut().find(|(_, q)| same(q)) {
+            Some((n, _)) => {
+                n.push_str(" / ");
+                n.push_str(name);
+            }
+            None => merged.push((name.clone(), *p)),
+        }
+    }
+    merged
 }
 
 /// Draws `view` into `stem.png` and `stem.svg` (the extension is appended, so dotted stems are
@@ -314,5 +346,23 @@ mod tests {
         assert!(top_view(&dir.join("bad"), &bad).is_err());
         assert!(!dir.join("bad.png").exists());
         std::fs::remove_dir_all(&dir).expect("cleanup");
+    }
+
+    #[test]
+    fn markers_at_one_spot_share_a_label() {
+        let m = |n: &str, x: f64, y: f64| (n.to_string(), [x, y]);
+        let merged = merge_markers(&[
+            m("bottom start", 3.0, 2.0),
+            m("top start", 3.0, 26.0),
+            m("diagonal start", 3.0, 2.0),
+            m("lost", f64::NAN, 1.0),
+        ]);
+        assert_eq!(
+            merged,
+            vec![
+                m("bottom start / diagonal start", 3.0, 2.0),
+                m("top start", 3.0, 26.0)
+            ]
+        );
     }
 }
