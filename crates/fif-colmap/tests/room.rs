@@ -39,7 +39,7 @@ fn mapped() -> Option<&'static Mapped> {
         let cfg = room_config();
         let poses = exploration_poses(&scene, &cfg).unwrap();
         assert!(poses.len() >= 24, "{} mapping views", poses.len());
-        let dir = std::env::temp_dir().join(format!("fif-colmap-room-{}", std::process::id()));
+        let dir = fresh_dir("fif-colmap-room");
         let model = map_from_known_poses(
             &bridge,
             &scene,
@@ -58,6 +58,15 @@ fn mapped() -> Option<&'static Mapped> {
         })
     })
     .as_ref()
+}
+
+/// An empty folder at a fixed place under Cargo's per-target scratch space: emptied before each
+/// use, so every run maps afresh and at most one copy (about 45 MB for the model) is ever kept.
+/// (Per-process folders in the system temp dir were never removed and piled up.)
+fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
 }
 
 #[test]
@@ -100,7 +109,7 @@ fn new_views_register_within_centimetres_and_a_plain_wall_fails() {
         // 0.5 m in front of the plain x = 6 wall, looking at it: nothing to match.
         heading_pose(Vector3::new(5.5, 2.5, 1.5), 0.0, 0.0),
     ];
-    let dir = std::env::temp_dir().join(format!("fif-colmap-room-q-{}", std::process::id()));
+    let dir = fresh_dir("fif-colmap-room-queries");
     let regs = localize_views(
         &m.bridge,
         &m.model,

@@ -161,6 +161,16 @@ impl RunResult {
     }
 }
 
+/// The per-process folder of rendered query views. It is removed when the localization loop
+/// ends, on an error too (an early `?` used to leave up to 25 MB of PNGs in the temp dir).
+struct Scratch(PathBuf);
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 fn main() -> std::process::ExitCode {
     run(|| {
         let args = CommonArgs::parse();
@@ -203,7 +213,8 @@ fn main() -> std::process::ExitCode {
         let camera = PinholeCamera::default();
         let reg_json = serde_json::to_string(&cfg.registration).map_err(|e| e.to_string())?;
         let pb = progress(runs.len(), "localizing");
-        let scratch = std::env::temp_dir().join(format!("fif-plan-eval-{}", std::process::id()));
+        let scratch =
+            Scratch(std::env::temp_dir().join(format!("fif-plan-eval-{}", std::process::id())));
         let mut rows: Vec<(PlannedRun, RunResult)> = Vec::new();
         for r in &runs {
             let text = std::fs::read(&r.poses_file)
@@ -271,7 +282,7 @@ fn main() -> std::process::ExitCode {
                     &poses,
                     &camera,
                     &cfg.registration,
-                    &scratch,
+                    &scratch.0,
                     &|_, _| {},
                 )
                 .map_err(|e| format!("{}: {e}", r.poses_file.display()))?;
@@ -308,7 +319,7 @@ fn main() -> std::process::ExitCode {
             pb.inc(1);
         }
         pb.finish_and_clear();
-        let _ = std::fs::remove_dir_all(&scratch);
+        drop(scratch);
 
         // One row per run.
         let (mut planner, mut config, mut landmarks, mut map) = (vec![], vec![], vec![], vec![]);
