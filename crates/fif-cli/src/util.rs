@@ -1,34 +1,18 @@
-//! Shared CLI helpers: argument values, camera and GP files, progress bars.
+//! Shared CLI helpers: camera and GP files, the model a spec names, progress bars.
 
 use std::path::Path;
 use std::time::Duration;
 
-use fif_core::{GpParams, PinholeCamera};
+use fif_core::{GpParams, ModelSpec, PinholeCamera, VisibilityModel};
 use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::args::ModelFiles;
 
 /// CLI results carry one-line messages.
 pub type CliResult<T> = Result<T, String>;
 
-/// Parses `x,y,z`.
-pub fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 3 {
-        return Err(format!("expected x,y,z, got '{s}'"));
-    }
-    let mut out = [0.0; 3];
-    for (o, p) in out.iter_mut().zip(&parts) {
-        let v: f64 = p
-            .parse()
-            .map_err(|_| format!("'{p}' in '{s}' is not a number"))?;
-        if !v.is_finite() {
-            return Err(format!("'{p}' in '{s}' is not finite"));
-        }
-        *o = v;
-    }
-    Ok(out)
-}
-
-/// Reads a camera JSON `{"fx","fy","cx","cy","width","height"}`, or the default camera.
+/// Reads a camera JSON `{"fx","fy","cx","cy","width","height"}` (unknown keys refused), or the
+/// default camera.
 pub fn load_camera(path: Option<&Path>) -> CliResult<PinholeCamera> {
     let Some(path) = path else {
         return Ok(PinholeCamera::default());
@@ -48,6 +32,46 @@ pub fn load_gp_params(path: Option<&Path>) -> CliResult<Option<GpParams>> {
     GpParams::from_json(&text, &path.display().to_string())
         .map(Some)
         .map_err(|e| e.to_string())
+}
+
+/// Largest difference (deg) between the camera's half FoV and a GP's `hfov_deg`.
+pub const GP_FOV_TOLERANCE_DEG: f64 = 0.01;
+
+/// The camera and visibility model that `spec` and `files` ask for (`None` for `pc`). Refuses
+/// what would otherwise be silently ignored: `--gp-params` with a model other than `gp`, and a
+/// camera whose half FoV differs from the GP parameters' `hfov_deg` (the GP's visibility is fitted
+/// for one FoV; it would not follow the camera).
+pub fn resolve_model(
+    spec: &ModelSpec,
+    files: &ModelFiles,
+) -> CliResult<(PinholeCamera, Option<VisibilityModel>)> {
+    let camera = load_camera(files.camera.as_deref())?;
+    let is_gp = matches!(spec, ModelSpec::Gp { .. });
+    if files.gp_params.is_some() && !is_gp {
+        return Err(format!(
+            "--gp-params applies to gp models only, not --model {spec}"
+        ));
+    }
+    let gp = load_gp_params(files.gp_params.as_deref())?;
+    let model = spec
+        .visibility(&camera, gp.as_ref())
+        .map_err(|e| match &files.gp_params {
+            Some(p) => format!("--model {spec} with --gp-params {}: {e}", p.display()),
+            None => format!("--model {spec}: {e}"),
+        })?;
+    if let Some(VisibilityModel::Gp(g)) = &model
+        && let Some(cam_path) = &files.camera
+    {
+        let cam_deg = camera.half_hfov().to_degrees();
+        let gp_deg = g.params().hfov_deg;
+        if (cam_deg - gp_deg).abs() > GP_FOV_TOLERANCE_DEG {
+            return Err(format!(
+                "--camera {}: its half FoV atan(cx/fx) is {cam_deg:.4} deg, but the GP parameters of --model {spec} are fitted for hfov_deg {gp_deg} (the GP visibility does not follow the camera); fit parameters for this camera with `fif fit-gp --samples N --hfov-deg {cam_deg:.4} --out gp.json` and pass --gp-params gp.json",
+                cam_path.display()
+            ));
+        }
+    }
+    Ok((camera, model))
 }
 
 /// A progress bar on stderr (drawn only on a terminal).

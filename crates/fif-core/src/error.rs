@@ -89,6 +89,26 @@ pub enum FifError {
         /// what is wrong.
         why: String,
     },
+    /// An allocation an argument asks for overflows or exceeds the memory budget.
+    #[error(
+        "{what} needs {bytes} bytes, over the memory budget of {budget} bytes (raise it with --memory-budget, or ask for less)"
+    )]
+    MemoryBudget {
+        /// what would be allocated.
+        what: String,
+        /// the bytes it needs (or how it overflows).
+        bytes: String,
+        /// the budget.
+        budget: String,
+    },
+    /// The allocator refused memory that the budget allowed.
+    #[error("out of memory allocating {bytes} bytes for {what}")]
+    OutOfMemory {
+        /// what was allocated.
+        what: String,
+        /// how many bytes.
+        bytes: usize,
+    },
     /// An I/O error, with the file it concerns.
     #[error("{path}: {why}")]
     Io {

@@ -61,6 +61,13 @@ impl FactorKind {
 /// GEMM per position (packing the operands costs as much as multiplying them for small `N_v`).
 pub const OUTER_PRODUCT_MAX_COMPONENTS: usize = 24;
 
+/// Most landmarks a [`FactorScratch`] holds at once. A position that admits more is processed in
+/// chunks of this many (in landmark order), so the scratch per worker thread is bounded
+/// (`FACTOR_CHUNK * (N_v + 28) * 8` bytes: 13 MB for G-I-70) whatever the landmark count. Up to
+/// this many admitted landmarks the result is bit-identical to a single pass; beyond it, the GEMM
+/// path sums chunk products (equal within rounding).
+pub const FACTOR_CHUNK: usize = 1 << 14;
+
 /// Reusable buffers for [`positional_factor`] (one per worker thread).
 #[derive(Debug, Clone)]
 pub struct FactorScratch {
@@ -74,10 +81,20 @@ pub struct FactorScratch {
 }
 
 impl FactorScratch {
-    /// Buffers for up to `max_landmarks` landmarks with `model`.
+    /// Buffers for `max_landmarks` landmarks (at most [`FACTOR_CHUNK`]) with `model`.
     pub fn new(model: &VisibilityModel, max_landmarks: usize) -> Self {
+        Self::with_capacity(model, max_landmarks.min(FACTOR_CHUNK))
+    }
+
+    /// Landmarks per chunk.
+    pub fn capacity(&self) -> usize {
+        self.ld
+    }
+
+    /// Buffers for exactly `capacity` landmarks per chunk (tests use small chunks).
+    pub fn with_capacity(model: &VisibilityModel, capacity: usize) -> Self {
         let n = model.len();
-        let ld = max_landmarks.max(1);
+        let ld = capacity.max(1);
         Self {
             ld,
             p: std::array::from_fn(|_| vec![0.0; ld]),
@@ -99,7 +116,9 @@ fn apply_map_rows(model: &VisibilityModel, out: &mut [f64], w: usize) {
 }
 
 /// The positional factor of `kind` at `position` over the admitted `landmarks`, written row-major
-/// (`N_v` rows of `kind.width()` numbers) into `out`. `inv_sigma2 = 1/sigma^2`.
+/// (`N_v` rows of `kind.width()` numbers) into `out`. `inv_sigma2 = 1/sigma^2`. Landmarks closer
+/// than [`crate::limits::MIN_LANDMARK_DISTANCE`] to `position` contribute nothing. The admitted
+/// landmarks are processed in chunks of the scratch's capacity (see [`FACTOR_CHUNK`]).
 pub fn positional_factor<P: LandmarkSelector + ?Sized>(
     model: &VisibilityModel,
     kind: FactorKind,
@@ -112,31 +131,74 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
 ) {
     let n = model.len();
     debug_assert_eq!(out.len(), n * kind.width());
-    if scratch.ld < landmarks.len() || scratch.product.nrows() != n {
-        *scratch = FactorScratch::new(model, landmarks.len());
+    if scratch.product.nrows() != n {
+        *scratch = FactorScratch::with_capacity(model, scratch.ld);
     }
-    let ld = scratch.ld;
-    // Gather the admitted landmarks and their unit bearings (structure of arrays).
+    out.fill(0.0);
+    let mut acc = ChunkSums::default();
     let mut l = 0;
     for (i, p) in landmarks.iter().enumerate() {
         if !selector.admits(position, i, p) {
             continue;
         }
         let d = p.coords - position;
-        let norm = d.norm();
-        if norm <= 0.0 {
+        let n2 = d.norm_squared();
+        if !crate::limits::far_enough(n2) {
             continue;
         }
+        let norm = n2.sqrt();
         for a in 0..3 {
             scratch.p[a][l] = p[a];
             scratch.u[a][l] = d[a] / norm;
         }
         l += 1;
+        if l == scratch.ld {
+            add_chunk(model, kind, position, inv_sigma2, scratch, l, out, &mut acc);
+            l = 0;
+        }
     }
-    if l == 0 {
-        out.fill(0.0);
-        return;
+    if l > 0 {
+        add_chunk(model, kind, position, inv_sigma2, scratch, l, out, &mut acc);
     }
+    if acc.gemm {
+        let dst = |k: usize, j: usize| k * SYM6_LEN + j;
+        for k in 0..n {
+            for j in 0..SYM6_LEN {
+                let v = scratch.product[(k, j)];
+                // A lone GEMM is copied (bit-identical to a single pass, signed zeros included).
+                out[dst(k, j)] = if acc.outer { out[dst(k, j)] + v } else { v };
+            }
+        }
+    }
+    if acc.gemm || acc.outer || acc.trace {
+        apply_map_rows(model, out, kind.width());
+    }
+}
+
+/// Which accumulators a position's chunks used.
+#[derive(Default)]
+struct ChunkSums {
+    /// Outer products were added into `out`.
+    outer: bool,
+    /// `scratch.product` holds a GEMM sum.
+    gemm: bool,
+    /// Trace dot products were added into `out`.
+    trace: bool,
+}
+
+/// Adds the (unmapped) factor of the `l` gathered landmarks in `scratch` to the accumulators.
+fn add_chunk(
+    model: &VisibilityModel,
+    kind: FactorKind,
+    position: &Vector3,
+    inv_sigma2: f64,
+    scratch: &mut FactorScratch,
+    l: usize,
+    out: &mut [f64],
+    acc: &mut ChunkSums,
+) {
+    let n = model.len();
+    let ld = scratch.ld;
     let [px, py, pz] = &scratch.p;
     let [ux, uy, uz] = &scratch.u;
     model.positional_samples_batch(&ux[..l], &uy[..l], &uz[..l], &mut scratch.samples, ld);
@@ -148,7 +210,6 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
             crate::simd::dispatch(
                 #[inline(always)]
                 || {
-                    out.fill(0.0);
                     for i in 0..l {
                         let p = Point3::new(px[i], py[i], pz[i]);
                         let f = crate::fim::landmark_fim_packed(position, &p, inv_sigma2);
@@ -162,7 +223,7 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
                     }
                 },
             );
-            apply_map_rows(model, out, SYM6_LEN);
+            acc.outer = true;
         }
         FactorKind::Information => {
             landmark_fims_batch(
@@ -177,13 +238,9 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
             // S^T as an N_v x l view of the l x N_v column-major samples; U as l x 21.
             let st = DMatrixView::from_slice_with_strides(&scratch.samples, n, l, ld, 1);
             let u = DMatrixView::from_slice_with_strides(&scratch.fims, l, SYM6_LEN, 1, ld);
-            scratch.product.gemm(1.0, &st, &u, 0.0);
-            for k in 0..n {
-                for j in 0..SYM6_LEN {
-                    out[k * SYM6_LEN + j] = scratch.product[(k, j)];
-                }
-            }
-            apply_map_rows(model, out, SYM6_LEN);
+            let beta = if acc.gemm { 1.0 } else { 0.0 };
+            scratch.product.gemm(1.0, &st, &u, beta);
+            acc.gemm = true;
         }
         FactorKind::Trace => {
             landmark_fim_traces_batch(
@@ -196,9 +253,9 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
             );
             let t = &scratch.traces[..l];
             for (g, o) in out.iter_mut().enumerate() {
-                *o = crate::field::dot(&scratch.samples[g * ld..g * ld + l], t);
+                *o += crate::field::dot(&scratch.samples[g * ld..g * ld + l], t);
             }
-            apply_map_rows(model, out, 1);
+            acc.trace = true;
         }
     }
 }

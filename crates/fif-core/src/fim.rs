@@ -68,7 +68,7 @@ fn bt_times(p: &Vector3, d: &Vector3) -> [f64; 6] {
 pub fn landmark_fim_packed(t: &Vector3, p: &Point3, inv_sigma2: f64) -> Sym6 {
     let d = p.coords - t;
     let n2 = d.norm_squared();
-    if n2 <= 0.0 {
+    if !crate::limits::far_enough(n2) {
         return [0.0; SYM6_LEN];
     }
     let w = inv_sigma2 / n2;
@@ -171,7 +171,7 @@ pub fn landmark_fim_position_jacobian(t: &Vector3, p: &Point3, inv_sigma2: f64) 
     let d = p.coords - t;
     let n2 = d.norm_squared();
     let mut out = [[0.0; SYM6_LEN]; 3];
-    if n2 <= 0.0 {
+    if !crate::limits::far_enough(n2) {
         return out;
     }
     let q = inv_sigma2 / (n2 * n2);

@@ -1,16 +1,26 @@
-//! The versioned field file, and atomic file writing.
+//! The versioned field file.
 //!
-//! Layout (all little-endian):
+//! Layout of version 2 (all little-endian):
 //! `b"FIFFIELD"`, `u32` format version ([`FIELD_FILE_VERSION`]), `u32` header length, the header
 //! as JSON ([`FieldHeader`]: model with its hyperparameters, factor kind, lattice box and
 //! resolution, precision, sigma, provenance), the factors (`n_values` numbers of the header's
-//! precision), and an FNV-1a 64 checksum of the factor bytes.
+//! precision), and an FNV-1a 64 checksum ([`crate::hash::fnv1a`]) of **every byte before it**:
+//! magic, version, header and factors. A file is written and read in one pass (streamed: no
+//! second copy of the factors in memory).
+//!
+//! On load, nothing in the header is trusted: the checksum must match, the lattice is rebuilt
+//! from its box and resolution and must have the stored dims, the model is rebuilt from its
+//! hyperparameters (a GP's kernel matrix is factorised again), sigma must be in range, the sizes
+//! must agree with the model and the file length, and every factor must be finite.
+//! Version 1 files (whose checksum did not cover the header) are refused with a message that says
+//! how to rebuild them.
 
-use std::io::Write;
+use std::io::{BufReader, Read, Write};
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::atomic::{AtomicFile, write_atomic};
 use crate::error::{FifError, Result};
 use crate::factor::FactorKind;
 use crate::field::{FactorScalar, Field, FieldProvenance, Lattice};
@@ -19,10 +29,13 @@ use crate::visibility::{VisibilityApprox, VisibilityModel};
 /// Magic bytes at the start of a field file.
 pub const FIELD_FILE_MAGIC: &[u8; 8] = b"FIFFIELD";
 /// The format version this build reads and writes.
-pub const FIELD_FILE_VERSION: u32 = 1;
+pub const FIELD_FILE_VERSION: u32 = 2;
+/// Largest accepted header (bytes): a GP header is a few hundred bytes.
+pub const MAX_HEADER_BYTES: usize = 1 << 20;
 
 /// The JSON header of a field file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FieldHeader {
     /// `f64` or `f32`.
     pub precision: String,
@@ -42,47 +55,54 @@ pub struct FieldHeader {
     pub n_values: usize,
 }
 
-fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf29ce484222325;
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(0x100000001b3);
-    }
-    h
+/// A writer that hashes what passes through it.
+struct Hashing<W> {
+    inner: W,
+    hash: u64,
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed and synced,
-/// then renamed over `path`. An interrupted run leaves either the old file or the new one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let io_err = |e: std::io::Error| FifError::Io {
-        path: path.display().to_string(),
-        why: e.to_string(),
-    };
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+impl<W> Hashing<W> {
+    fn new(inner: W) -> Self {
+        Self {
+            inner,
+            hash: crate::hash::fnv1a(b""),
+        }
     }
-    result.map_err(io_err)
+    fn absorb(&mut self, bytes: &[u8]) {
+        self.hash = crate::hash::fnv1a_from(self.hash, bytes);
+    }
+}
+
+impl<W: Write> Write for Hashing<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.absorb(&buf[..n]);
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+impl<R: Read> Hashing<R> {
+    /// Reads exactly `buf.len()` bytes, hashing them.
+    fn read_hashed(&mut self, buf: &mut [u8]) -> std::io::Result<()> {
+        self.inner.read_exact(buf)?;
+        self.absorb(buf);
+        Ok(())
+    }
+}
+
+fn file_err(path: &str, why: impl Into<String>) -> FifError {
+    FifError::FieldFile {
+        path: path.into(),
+        why: why.into(),
+    }
 }
 
 impl<S: FactorScalar> Field<S> {
-    /// The file bytes of this field.
-    pub fn to_bytes(&self) -> Vec<u8> {
-        let header = FieldHeader {
+    fn header(&self) -> FieldHeader {
+        FieldHeader {
             precision: S::NAME.into(),
             kind: self.kind,
             model: self.model.clone(),
@@ -91,37 +111,118 @@ impl<S: FactorScalar> Field<S> {
             provenance: self.provenance.clone(),
             stride: self.stride(),
             n_values: self.data.len(),
-        };
-        let json = serde_json::to_vec(&header).expect("field header serialises");
-        let mut out = Vec::with_capacity(24 + json.len() + self.data.len() * S::BYTES);
-        out.extend_from_slice(FIELD_FILE_MAGIC);
-        out.extend_from_slice(&FIELD_FILE_VERSION.to_le_bytes());
-        out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-        out.extend_from_slice(&json);
-        let start = out.len();
-        for v in &self.data {
-            v.write_le(&mut out);
         }
-        let sum = fnv1a(&out[start..]);
-        out.extend_from_slice(&sum.to_le_bytes());
+    }
+
+    /// Writes the file to `out` in one pass.
+    pub fn write_to<W: Write>(&self, out: W) -> std::io::Result<()> {
+        let json = serde_json::to_vec(&self.header()).map_err(std::io::Error::other)?;
+        let mut w = Hashing::new(out);
+        w.write_all(FIELD_FILE_MAGIC)?;
+        w.write_all(&FIELD_FILE_VERSION.to_le_bytes())?;
+        w.write_all(&(json.len() as u32).to_le_bytes())?;
+        w.write_all(&json)?;
+        let mut buf = Vec::with_capacity(8192 * S::BYTES);
+        for chunk in self.data.chunks(8192) {
+            buf.clear();
+            for v in chunk {
+                v.write_le(&mut buf);
+            }
+            w.write_all(&buf)?;
+        }
+        let sum = w.hash;
+        w.inner.write_all(&sum.to_le_bytes())?;
+        w.flush()
+    }
+
+    /// The file bytes of this field.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = Vec::new();
+        self.write_to(&mut out)
+            .expect("writing to memory cannot fail");
         out
     }
 
-    /// Saves atomically to `path`.
+    /// Saves atomically to `path` (see [`AtomicFile`]).
     pub fn save(&self, path: &Path) -> Result<()> {
-        write_atomic(path, &self.to_bytes())
+        let mut f = AtomicFile::create(path)?;
+        self.write_to(&mut f).map_err(|e| FifError::Io {
+            path: path.display().to_string(),
+            why: e.to_string(),
+        })?;
+        f.commit()
     }
 
     /// Parses file bytes; `path` names the file in errors. The precision must be `S`.
     pub fn from_bytes(bytes: &[u8], path: &str) -> Result<Self> {
-        let (header, payload) = parse_header(bytes, path)?;
+        Self::read_from(bytes, Some(bytes.len() as u64), path)
+    }
+
+    /// Loads from `path`, streaming (one copy of the factors in memory).
+    pub fn load(path: &Path) -> Result<Self> {
+        let p = path.display().to_string();
+        let f = std::fs::File::open(path).map_err(|e| FifError::Io {
+            path: p.clone(),
+            why: e.to_string(),
+        })?;
+        let len = f.metadata().ok().map(|m| m.len());
+        Self::read_from(BufReader::with_capacity(1 << 20, f), len, &p)
+    }
+
+    /// Reads and validates a field file from `input`; `len` is its total length when known.
+    pub fn read_from<R: Read>(input: R, len: Option<u64>, path: &str) -> Result<Self> {
+        let mut r = Hashing::new(input);
+        let header = read_header(&mut r, len, path)?;
         if header.precision != S::NAME {
             return Err(file_err(
                 path,
                 format!("precision is {}, expected {}", header.precision, S::NAME),
             ));
         }
-        let data = payload.chunks_exact(S::BYTES).map(S::read_le).collect();
+        let mut data: Vec<S> = Vec::new();
+        data.try_reserve_exact(header.n_values)
+            .map_err(|_| FifError::OutOfMemory {
+                what: format!("the factors of {path}"),
+                bytes: header.n_values.saturating_mul(S::BYTES),
+            })?;
+        let truncated = |e: std::io::Error| file_err(path, format!("truncated factors: {e}"));
+        let mut buf = vec![0u8; 8192 * S::BYTES];
+        let mut left = header.n_values;
+        while left > 0 {
+            let n = left.min(8192);
+            let b = &mut buf[..n * S::BYTES];
+            r.read_hashed(b).map_err(truncated)?;
+            for c in b.chunks_exact(S::BYTES) {
+                let v = S::read_le(c);
+                if !v.to_f64().is_finite() {
+                    return Err(file_err(
+                        path,
+                        format!("factor {} is not finite", data.len()),
+                    ));
+                }
+                data.push(v);
+            }
+            left -= n;
+        }
+        let want = r.hash;
+        let mut sum = [0u8; 8];
+        r.inner
+            .read_exact(&mut sum)
+            .map_err(|e| file_err(path, format!("truncated checksum: {e}")))?;
+        if u64::from_le_bytes(sum) != want {
+            return Err(file_err(
+                path,
+                "checksum mismatch (corrupted or edited file)",
+            ));
+        }
+        let mut extra = [0u8; 1];
+        if r.inner
+            .read(&mut extra)
+            .map_err(|e| file_err(path, e.to_string()))?
+            != 0
+        {
+            return Err(file_err(path, "trailing bytes after the checksum"));
+        }
         Ok(Field {
             lattice: header.lattice,
             model: header.model,
@@ -131,34 +232,24 @@ impl<S: FactorScalar> Field<S> {
             data,
         })
     }
-
-    /// Loads from `path`.
-    pub fn load(path: &Path) -> Result<Self> {
-        let p = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| FifError::Io {
-            path: p.clone(),
-            why: e.to_string(),
-        })?;
-        Self::from_bytes(&bytes, &p)
-    }
 }
 
-fn file_err(path: &str, why: String) -> FifError {
-    FifError::FieldFile {
-        path: path.into(),
-        why,
+/// Reads magic, version and header, validating the header (not yet the checksum, which follows
+/// the factors).
+fn read_header<R: Read>(r: &mut Hashing<R>, len: Option<u64>, path: &str) -> Result<FieldHeader> {
+    let mut fixed = [0u8; 16];
+    r.read_hashed(&mut fixed)
+        .map_err(|_| file_err(path, "not a fif field file (too short for its magic bytes)"))?;
+    if &fixed[..8] != FIELD_FILE_MAGIC {
+        return Err(file_err(path, "not a fif field file (bad magic bytes)"));
     }
-}
-
-/// Validates magic, version, header and checksum; returns the header and the factor bytes.
-pub fn parse_header<'a>(bytes: &'a [u8], path: &str) -> Result<(FieldHeader, &'a [u8])> {
-    if bytes.len() < 16 || &bytes[..8] != FIELD_FILE_MAGIC {
+    let version = u32::from_le_bytes([fixed[8], fixed[9], fixed[10], fixed[11]]);
+    if version == 1 {
         return Err(file_err(
             path,
-            "not a fif field file (bad magic bytes)".into(),
+            "format version 1 is no longer read (its checksum did not cover the header); rebuild the field with `fif build` (same landmarks and options)",
         ));
     }
-    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
     if version != FIELD_FILE_VERSION {
         return Err(file_err(
             path,
@@ -167,45 +258,71 @@ pub fn parse_header<'a>(bytes: &'a [u8], path: &str) -> Result<(FieldHeader, &'a
             ),
         ));
     }
-    let hlen = u32::from_le_bytes(bytes[12..16].try_into().expect("4 bytes")) as usize;
-    let hend = 16usize
-        .checked_add(hlen)
-        .filter(|&e| e <= bytes.len())
-        .ok_or_else(|| file_err(path, "truncated header".into()))?;
-    let header: FieldHeader = serde_json::from_slice(&bytes[16..hend])
-        .map_err(|e| file_err(path, format!("bad header: {e}")))?;
+    let hlen = u32::from_le_bytes([fixed[12], fixed[13], fixed[14], fixed[15]]) as usize;
+    if hlen > MAX_HEADER_BYTES || len.is_some_and(|l| (hlen as u64) + 24 > l) {
+        return Err(file_err(
+            path,
+            format!("header length {hlen} is impossible for this file"),
+        ));
+    }
+    let mut json = vec![0u8; hlen];
+    r.read_hashed(&mut json)
+        .map_err(|_| file_err(path, "truncated header"))?;
+    let header: FieldHeader =
+        serde_json::from_slice(&json).map_err(|e| file_err(path, format!("bad header: {e}")))?;
     let width = match header.precision.as_str() {
         "f64" => 8,
         "f32" => 4,
-        p => return Err(file_err(path, format!("unknown precision {p}"))),
+        p => {
+            return Err(file_err(
+                path,
+                format!("header field precision: unknown value '{p}'"),
+            ));
+        }
     };
+    crate::limits::check_sigma(header.sigma)
+        .map_err(|e| file_err(path, format!("header field sigma: {e}")))?;
     let expected_stride = header.model.len() * header.kind.width();
-    if header.stride != expected_stride || header.n_values != header.lattice.len() * expected_stride
+    let expected_values = header.lattice.len().checked_mul(expected_stride);
+    if header.stride != expected_stride || Some(header.n_values) != expected_values {
+        return Err(file_err(
+            path,
+            format!(
+                "header sizes disagree with the model and lattice: stride {} (expected {expected_stride}), n_values {} (expected {})",
+                header.stride,
+                header.n_values,
+                expected_values.map_or("an overflow".into(), |v| v.to_string())
+            ),
+        ));
+    }
+    let total = header
+        .n_values
+        .checked_mul(width)
+        .and_then(|b| b.checked_add(16 + hlen + 8));
+    if let (Some(l), Some(t)) = (len, total)
+        && l != t as u64
     {
         return Err(file_err(
             path,
-            format!(
-                "header sizes disagree: stride {} n_values {}",
-                header.stride, header.n_values
-            ),
+            format!("truncated or oversized: {l} bytes, the header describes {t}"),
         ));
     }
-    let dend = hend + header.n_values * width;
-    if bytes.len() != dend + 8 {
-        return Err(file_err(
-            path,
-            format!(
-                "truncated or oversized: {} bytes, expected {}",
-                bytes.len(),
-                dend + 8
-            ),
-        ));
+    if total.is_none() {
+        return Err(file_err(path, "header describes more bytes than can exist"));
     }
-    let sum = u64::from_le_bytes(bytes[dend..].try_into().expect("8 bytes"));
-    if sum != fnv1a(&bytes[hend..dend]) {
-        return Err(file_err(path, "checksum mismatch (corrupted file)".into()));
-    }
-    Ok((header, &bytes[hend..dend]))
+    Ok(header)
+}
+
+/// Reads and validates the header of the field file at `path` (the factors are not read; the
+/// checksum is checked only by a full load).
+pub fn read_field_header(path: &Path) -> Result<FieldHeader> {
+    let p = path.display().to_string();
+    let f = std::fs::File::open(path).map_err(|e| FifError::Io {
+        path: p.clone(),
+        why: e.to_string(),
+    })?;
+    let len = f.metadata().ok().map(|m| m.len());
+    read_header(&mut Hashing::new(BufReader::new(f)), len, &p)
 }
 
 /// A field of either precision, as read from a file.
@@ -218,17 +335,36 @@ pub enum AnyField {
 }
 
 impl AnyField {
-    /// Loads a field file of any precision.
+    /// Loads a field file of any precision (fully validated, checksum included).
     pub fn load(path: &Path) -> Result<Self> {
-        let p = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| FifError::Io {
-            path: p.clone(),
-            why: e.to_string(),
-        })?;
-        let (header, _) = parse_header(&bytes, &p)?;
+        match read_field_header(path)?.precision.as_str() {
+            "f32" => Ok(AnyField::F32(Field::load(path)?)),
+            _ => Ok(AnyField::F64(Field::load(path)?)),
+        }
+    }
+
+    /// Parses file bytes of any precision.
+    pub fn from_bytes(bytes: &[u8], path: &str) -> Result<Self> {
+        let header = read_header(&mut Hashing::new(bytes), Some(bytes.len() as u64), path)?;
         match header.precision.as_str() {
-            "f32" => Ok(AnyField::F32(Field::from_bytes(&bytes, &p)?)),
-            _ => Ok(AnyField::F64(Field::from_bytes(&bytes, &p)?)),
+            "f32" => Ok(AnyField::F32(Field::from_bytes(bytes, path)?)),
+            _ => Ok(AnyField::F64(Field::from_bytes(bytes, path)?)),
+        }
+    }
+
+    /// Saves atomically to `path`.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        match self {
+            AnyField::F64(f) => f.save(path),
+            AnyField::F32(f) => f.save(path),
+        }
+    }
+
+    /// Writes the file to `out` in one pass.
+    pub fn write_to<W: Write>(&self, out: W) -> std::io::Result<()> {
+        match self {
+            AnyField::F64(f) => f.write_to(out),
+            AnyField::F32(f) => f.write_to(out),
         }
     }
 }

@@ -41,13 +41,18 @@
 //! - [`threshold`], [`potential`]: the information threshold and potential cost (Sec. V-B).
 //! - [`io`]: the versioned field file.
 
+pub mod atomic;
 pub mod camera;
 pub mod error;
 pub mod factor;
 pub mod fastexp;
 pub mod field;
 pub mod fim;
+pub mod fim_rel_diff;
+pub mod hash;
 pub mod io;
+pub mod lattice_selection;
+pub mod limits;
 pub mod map;
 pub mod metric;
 pub mod pointcloud;

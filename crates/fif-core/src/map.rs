@@ -112,7 +112,8 @@ pub struct DirectMap<P: LandmarkSelector = AllLandmarks> {
 }
 
 impl<P: LandmarkSelector> DirectMap<P> {
-    /// A direct map; errors on an empty landmark set.
+    /// A direct map; errors on an empty or out-of-range landmark set
+    /// ([`crate::limits::check_landmarks`]) or a sigma out of range.
     pub fn new(
         model: VisibilityModel,
         kind: FactorKind,
@@ -120,9 +121,8 @@ impl<P: LandmarkSelector> DirectMap<P> {
         selector: P,
         sigma: f64,
     ) -> Result<Self> {
-        if landmarks.is_empty() {
-            return Err(FifError::EmptyLandmarks);
-        }
+        crate::limits::check_landmarks(&landmarks)?;
+        crate::limits::check_sigma(sigma)?;
         Ok(Self {
             model,
             kind,
@@ -152,10 +152,10 @@ impl<P: LandmarkSelector> DirectMap<P> {
                 continue;
             }
             let d = p.coords - t;
-            let n = d.norm();
-            if n <= 0.0 {
+            if !crate::limits::far_enough(d.norm_squared()) {
                 continue;
             }
+            let n = d.norm();
             self.model.positional_samples(&(d / n), &mut s);
             let v: f64 = beta.iter().zip(&s).map(|(a, b)| a * b).sum();
             axpy(&mut acc, v, &landmark_fim_packed(&t, p, inv_s2));
@@ -186,10 +186,10 @@ impl<P: LandmarkSelector> DirectMap<P> {
                 continue;
             }
             let d = p.coords - t;
-            let n = d.norm();
-            if n <= 0.0 {
+            if !crate::limits::far_enough(d.norm_squared()) {
                 continue;
             }
+            let n = d.norm();
             let u = d / n;
             self.model.positional_samples(&u, &mut s);
             self.model.positional_samples_jacobian(&u, &mut js);

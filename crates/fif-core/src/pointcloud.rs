@@ -3,7 +3,7 @@
 //! allocation per query.
 
 use crate::camera::PinholeCamera;
-use crate::error::{FifError, Result};
+use crate::error::Result;
 use crate::fim::landmark_fim_position_jacobian;
 use crate::map::{FimWithGradient, InformationMap};
 use crate::pose::Pose;
@@ -38,9 +38,8 @@ impl<P: LandmarkSelector> PointCloudMap<P> {
         selector: P,
         sigma: f64,
     ) -> Result<Self> {
-        if landmarks.is_empty() {
-            return Err(FifError::EmptyLandmarks);
-        }
+        crate::limits::check_landmarks(&landmarks)?;
+        crate::limits::check_sigma(sigma)?;
         camera.validate()?;
         Ok(Self {
             landmarks,
@@ -69,7 +68,7 @@ impl<P: LandmarkSelector> PointCloudMap<P> {
         for (i, p) in self.landmarks.iter().enumerate() {
             let d = p.coords - t;
             let z = c2.dot(&d);
-            if z <= 0.0 {
+            if z <= 0.0 || !crate::limits::far_enough(d.norm_squared()) {
                 continue;
             }
             if !self.camera.sees(c0.dot(&d), c1.dot(&d), z) || !self.selector.admits(&t, i, p) {
@@ -92,7 +91,7 @@ impl<P: LandmarkSelector> PointCloudMap<P> {
         let mut s = Sums::default();
         self.for_each_visible(pose, |_, p, d| {
             let n2 = d.norm_squared();
-            if n2 <= 0.0 {
+            if !crate::limits::far_enough(n2) {
                 return;
             }
             let w = inv_s2 / n2;

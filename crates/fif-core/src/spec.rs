@@ -126,8 +126,10 @@ impl FromStr for ModelSpec {
         match family {
             "quad" => {
                 let v_alpha: f64 = arg.parse().map_err(|_| bad("v_alpha must be a number"))?;
-                if !v_alpha.is_finite() {
-                    return Err(bad("v_alpha must be finite"));
+                if !(v_alpha > 0.0 && v_alpha < 1.0) {
+                    return Err(bad(
+                        "v_alpha, the visibility at the FoV boundary, must be in (0, 1)",
+                    ));
                 }
                 Ok(ModelSpec::Quadratic { v_alpha, kind })
             }
@@ -135,17 +137,24 @@ impl FromStr for ModelSpec {
                 let n_samples: usize = arg
                     .parse()
                     .map_err(|_| bad("N_s must be a positive integer"))?;
-                if n_samples == 0 {
-                    return Err(bad("N_s must be >= 1"));
+                if !(1..=crate::limits::MAX_GP_SAMPLES).contains(&n_samples) {
+                    return Err(bad(&format!(
+                        "N_s must be in 1..={}",
+                        crate::limits::MAX_GP_SAMPLES
+                    )));
                 }
                 Ok(ModelSpec::Gp { n_samples, kind })
             }
-            "poly" => Ok(ModelSpec::Polynomial {
-                order: arg
+            "poly" => {
+                let order: usize = arg
                     .parse()
-                    .map_err(|_| bad("order must be a non-negative integer"))?,
-                kind,
-            }),
+                    .map_err(|_| bad("order must be a non-negative integer"))?;
+                let max = crate::visibility::MAX_POLYNOMIAL_ORDER;
+                if order > max {
+                    return Err(bad(&format!("order must be in 0..={max}")));
+                }
+                Ok(ModelSpec::Polynomial { order, kind })
+            }
             _ => Err(bad("unknown model family (pc, quad, gp, poly)")),
         }
     }
@@ -168,7 +177,20 @@ mod tests {
         ] {
             assert_eq!(s.parse::<ModelSpec>().unwrap().to_string(), s);
         }
-        for s in ["quad", "gp:x", "gp:0", "cubic:3", "quad:nan", ""] {
+        for s in [
+            "quad",
+            "gp:x",
+            "gp:0",
+            "cubic:3",
+            "quad:nan",
+            "",
+            "quad:-1",
+            "quad:2",
+            "quad:0",
+            "quad:1",
+            "gp:200000",
+            "poly:99",
+        ] {
             assert!(s.parse::<ModelSpec>().is_err(), "{s}");
         }
     }

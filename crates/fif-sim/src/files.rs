@@ -1,5 +1,8 @@
 //! Landmark CSV (`x,y,z`) and pose CSV (`tx,ty,tz,qw,qx,qy,qz`) files, with errors that name the
-//! file, the line and the field. Extra columns are ignored; column order is free.
+//! file, the line and the field. Extra columns are ignored and column order is free, but a header
+//! must not name a column twice and every row must have exactly as many cells as the header (so a
+//! decimal-comma file, `2,311,2,734` under `x,y,z`, is refused instead of misread). Coordinates
+//! must pass [`fif_core::limits::check_coordinate`] (finite, within 1000 km).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -43,6 +46,30 @@ pub enum FileError {
         /// What is wrong.
         why: String,
     },
+    /// The header names a column twice.
+    #[error("{path}: header names column '{column}' twice")]
+    DuplicateColumn {
+        /// The file.
+        path: String,
+        /// The repeated column.
+        column: String,
+    },
+    /// A row has another number of cells than the header.
+    #[error(
+        "{path}: line {line} (row {row}) has {cells} cells but the header has {columns} (a decimal comma, a missing or an extra cell?)"
+    )]
+    CellCount {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// 0-based data row.
+        row: usize,
+        /// Cells in the row.
+        cells: usize,
+        /// Columns in the header.
+        columns: usize,
+    },
     /// A row is bad as a whole.
     #[error("{path}: line {line} (row {row}): {source}")]
     BadRow {
@@ -65,17 +92,32 @@ pub enum FileError {
     },
 }
 
-/// Reads a CSV of numbers with the given columns; returns one array per row.
+/// The whole text of `path`, allocated fallibly (a file larger than memory is an error).
+fn read_text(path: &Path) -> Result<String, FileError> {
+    use std::io::Read;
+    let io = |why: String| FileError::Io {
+        path: path.display().to_string(),
+        why,
+    };
+    let mut f = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    let len = f.metadata().map(|m| m.len()).unwrap_or(0);
+    let mut text = String::new();
+    text.try_reserve_exact(usize::try_from(len).unwrap_or(usize::MAX))
+        .map_err(|_| io(format!("file of {len} bytes does not fit in memory")))?;
+    f.read_to_string(&mut text).map_err(|e| io(e.to_string()))?;
+    Ok(text)
+}
+
+/// Reads a CSV of numbers with the given columns; returns one array per row. `coordinate[k]`
+/// marks the columns that are positions (bounded by `MAX_COORDINATE`).
 fn read_table<const N: usize>(
     path: &Path,
     columns: [&str; N],
+    coordinate: [bool; N],
     what: &str,
 ) -> Result<Vec<(usize, [f64; N])>, FileError> {
     let p = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| FileError::Io {
-        path: p.clone(),
-        why: e.to_string(),
-    })?;
+    let text = read_text(path)?;
     let mut lines = text
         .lines()
         .enumerate()
@@ -89,6 +131,14 @@ fn read_table<const N: usize>(
         .split(',')
         .map(|s| s.trim().trim_start_matches('\u{feff}'))
         .collect();
+    for (k, n) in names.iter().enumerate() {
+        if names[..k].contains(n) {
+            return Err(FileError::DuplicateColumn {
+                path: p.clone(),
+                column: (*n).into(),
+            });
+        }
+    }
     let mut idx = [0usize; N];
     for (k, c) in columns.iter().enumerate() {
         idx[k] = names
@@ -103,6 +153,15 @@ fn read_table<const N: usize>(
     let mut out = Vec::new();
     for (row, (ln, line)) in lines.enumerate() {
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        if cells.len() != names.len() {
+            return Err(FileError::CellCount {
+                path: p.clone(),
+                line: ln + 1,
+                row,
+                cells: cells.len(),
+                columns: names.len(),
+            });
+        }
         let mut vals = [0.0; N];
         for k in 0..N {
             let bad = |value: &str, why: &str| FileError::BadCell {
@@ -117,6 +176,15 @@ fn read_table<const N: usize>(
             let v: f64 = cell.parse().map_err(|_| bad(cell, "not a number"))?;
             if !v.is_finite() {
                 return Err(bad(cell, "not finite"));
+            }
+            if coordinate[k] && v.abs() > fif_core::limits::MAX_COORDINATE {
+                return Err(bad(
+                    cell,
+                    &format!(
+                        "|coordinate| must be <= {:e} m",
+                        fif_core::limits::MAX_COORDINATE
+                    ),
+                ));
             }
             vals[k] = v;
         }
@@ -133,7 +201,7 @@ fn read_table<const N: usize>(
 
 /// Reads a landmark CSV with header `x,y,z`. An empty file is an error.
 pub fn read_landmarks(path: &Path) -> Result<Vec<Point3>, FileError> {
-    Ok(read_table(path, ["x", "y", "z"], "landmark")?
+    Ok(read_table(path, ["x", "y", "z"], [true; 3], "landmark")?
         .into_iter()
         .map(|(_, v)| Point3::new(v[0], v[1], v[2]))
         .collect())
@@ -147,6 +215,7 @@ pub fn read_landmarks_with_views(path: &Path) -> Result<(Vec<Point3>, Vec<Vector
     let rows = read_table(
         path,
         ["x", "y", "z", "view_x", "view_y", "view_z"],
+        [true, true, true, false, false, false],
         "landmark",
     )?;
     let mut points = Vec::with_capacity(rows.len());
@@ -187,20 +256,25 @@ pub fn write_landmarks_with_views(
 /// applying the core's quaternion policy (norm within 1e-6 of 1, then normalised).
 pub fn read_poses(path: &Path) -> Result<Vec<Pose>, FileError> {
     let p = path.display().to_string();
-    read_table(path, ["tx", "ty", "tz", "qw", "qx", "qy", "qz"], "pose")?
-        .into_iter()
-        .enumerate()
-        .map(|(row, (line, v))| {
-            Pose::from_quaternion([v[0], v[1], v[2]], [v[3], v[4], v[5], v[6]]).map_err(|source| {
-                FileError::BadRow {
-                    path: p.clone(),
-                    line,
-                    row,
-                    source,
-                }
-            })
+    read_table(
+        path,
+        ["tx", "ty", "tz", "qw", "qx", "qy", "qz"],
+        [true, true, true, false, false, false, false],
+        "pose",
+    )?
+    .into_iter()
+    .enumerate()
+    .map(|(row, (line, v))| {
+        Pose::from_quaternion([v[0], v[1], v[2]], [v[3], v[4], v[5], v[6]]).map_err(|source| {
+            FileError::BadRow {
+                path: p.clone(),
+                line,
+                row,
+                source,
+            }
         })
-        .collect()
+    })
+    .collect()
 }
 
 fn write(path: &Path, text: &str) -> Result<(), FileError> {
@@ -291,5 +365,43 @@ mod tests {
             e.contains("e.csv") && e.contains("line 3") && e.contains("norm"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn regression_csv_cell_count_and_duplicate_columns() {
+        // A decimal-comma file under x,y,z was read as x=2, y=311 (issue 10, cause 6).
+        let e = read_landmarks(&tmp("dc.csv", "x,y,z\n2,311,2,734,1,5\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("dc.csv") && e.contains("6 cells") && e.contains("header has 3"),
+            "{e}"
+        );
+        let e = read_landmarks(&tmp("four.csv", "x,y,z\n1,2,3,4\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 2") && e.contains("4 cells"), "{e}");
+        let e = read_landmarks(&tmp("dup.csv", "x,x,y,z\n1,2,3,4\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("dup.csv") && e.contains("'x' twice"), "{e}");
+        // Extra columns and free order stay accepted.
+        let lm = read_landmarks(&tmp("extra.csv", "id,z,y,x\n7,3,2,1\n")).unwrap();
+        assert_eq!(lm, vec![Point3::new(1.0, 2.0, 3.0)]);
+    }
+
+    #[test]
+    fn regression_csv_coordinates_beyond_the_bound_are_refused() {
+        let e = read_landmarks(&tmp("far.csv", "x,y,z\n1e200,0,0\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("far.csv") && e.contains("'x'") && e.contains("1e200"),
+            "{e}"
+        );
+        let e = read_poses(&tmp("farp.csv", "tx,ty,tz,qw,qx,qy,qz\n0,-2e6,0,1,0,0,0\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("'ty'"), "{e}");
     }
 }

@@ -6,8 +6,9 @@ use rayon::prelude::*;
 
 use super::{FactorScalar, Field, FieldProvenance, Lattice};
 use crate::Point3;
-use crate::error::{FifError, Result, ensure_finite};
+use crate::error::{FifError, Result};
 use crate::factor::{FactorKind, FactorScratch, positional_factor};
+use crate::limits::{check_bytes, check_landmarks, check_sigma, try_vec};
 use crate::predicate::LandmarkSelector;
 use crate::visibility::{VisibilityApprox, VisibilityModel};
 
@@ -18,18 +19,30 @@ pub struct BuildOptions<'a> {
     pub sigma: Option<f64>,
     /// Called now and then with `(points done, points total)`, from worker threads.
     pub progress: Option<&'a (dyn Fn(usize, usize) + Sync)>,
+    /// Largest factor storage (bytes) the build may allocate; `None`: no limit beyond what the
+    /// allocator grants (an allocation failure is still an error, not an abort).
+    pub memory_budget: Option<usize>,
 }
 
-fn check_landmarks(landmarks: &[Point3]) -> Result<()> {
-    if landmarks.is_empty() {
-        return Err(FifError::EmptyLandmarks);
-    }
-    for (i, p) in landmarks.iter().enumerate() {
-        for a in 0..3 {
-            ensure_finite(&format!("landmark {i} coordinate {a}"), p[a])?;
+/// The first non-finite factor of `data`, as an error naming its lattice point.
+fn check_finite<S: FactorScalar>(lattice: &Lattice, stride: usize, data: &[S]) -> Result<()> {
+    match data.iter().position(|v| !v.to_f64().is_finite()) {
+        None => Ok(()),
+        Some(i) => {
+            let k = i / stride.max(1);
+            let t = lattice.point_flat(k);
+            Err(FifError::NotFinite {
+                what: format!(
+                    "factor {} of lattice point {k} at ({}, {}, {}) (landmarks or sigma outside the range where the factor is representable)",
+                    i % stride.max(1),
+                    t.x,
+                    t.y,
+                    t.z
+                ),
+                value: data[i].to_f64(),
+            })
         }
     }
-    Ok(())
 }
 
 /// Computes `sign * factor` of every lattice point in parallel and adds it (or writes it, when
@@ -95,16 +108,29 @@ impl<S: FactorScalar> Field<S> {
         options: BuildOptions<'_>,
     ) -> Result<Self> {
         check_landmarks(landmarks)?;
-        let sigma = options.sigma.unwrap_or(1.0);
-        if !(sigma.is_finite() && sigma > 0.0) {
-            return Err(FifError::InvalidParameter {
-                what: "sigma".into(),
-                value: sigma.to_string(),
-                why: "must be finite and > 0".into(),
-            });
-        }
+        let sigma = check_sigma(options.sigma.unwrap_or(1.0))?;
         let stride = model.len() * kind.width();
-        let mut data = vec![S::default(); lattice.len() * stride];
+        let n = lattice
+            .len()
+            .checked_mul(stride)
+            .ok_or_else(|| FifError::MemoryBudget {
+                what: "the field's factors".into(),
+                bytes: format!("{} points x {stride} numbers (overflows)", lattice.len()),
+                budget: options
+                    .memory_budget
+                    .map_or("none".into(), |b| b.to_string()),
+            })?;
+        check_bytes(
+            &format!(
+                "the field's factors ({} points x {stride} numbers of {} bytes)",
+                lattice.len(),
+                S::BYTES
+            ),
+            n,
+            S::BYTES,
+            options.memory_budget,
+        )?;
+        let mut data: Vec<S> = try_vec("the field's factors", n)?;
         accumulate(
             &lattice,
             &model,
@@ -117,6 +143,7 @@ impl<S: FactorScalar> Field<S> {
             true,
             options.progress,
         );
+        check_finite(&lattice, stride, &data)?;
         Ok(Self {
             lattice,
             model,
@@ -150,6 +177,7 @@ impl<S: FactorScalar> Field<S> {
             false,
             None,
         );
+        check_finite(&self.lattice, self.stride(), &self.data)?;
         self.provenance.net_landmarks += landmarks.len() as i64;
         Ok(())
     }
@@ -174,6 +202,7 @@ impl<S: FactorScalar> Field<S> {
             false,
             None,
         );
+        check_finite(&self.lattice, self.stride(), &self.data)?;
         self.provenance.net_landmarks -= landmarks.len() as i64;
         Ok(())
     }

@@ -9,8 +9,11 @@ use crate::error::{FifError, Result};
 /// boundary to count as inside (times `res`).
 pub const LATTICE_TOLERANCE: f64 = 1e-9;
 
-/// The lattice of an axis-aligned box `[min, max]` at resolution `res`.
+/// The lattice of an axis-aligned box `[min, max]` at resolution `res`. A deserialised lattice
+/// is rebuilt with [`Lattice::new`] and its `dims` must agree, so a file cannot carry an
+/// inconsistent one.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "LatticeRepr")]
 pub struct Lattice {
     /// Box minimum (the first lattice point).
     pub min: [f64; 3],
@@ -34,9 +37,38 @@ pub struct TrilinearCell {
     pub d_weight: [Vector3; 8],
 }
 
+#[derive(Deserialize)]
+struct LatticeRepr {
+    min: [f64; 3],
+    max: [f64; 3],
+    res: f64,
+    dims: [usize; 3],
+}
+
+impl TryFrom<LatticeRepr> for Lattice {
+    type Error = FifError;
+    fn try_from(r: LatticeRepr) -> Result<Self> {
+        let l = Lattice::new(r.min, r.max, r.res)?;
+        if l.dims != r.dims {
+            return Err(FifError::InvalidParameter {
+                what: "lattice dims".into(),
+                value: format!("{:?}", r.dims),
+                why: format!(
+                    "the box {:?}..{:?} at resolution {} has {:?} points",
+                    r.min, r.max, r.res, l.dims
+                ),
+            });
+        }
+        Ok(l)
+    }
+}
+
 impl Lattice {
-    /// A lattice over `[min, max]` with spacing `res`. Each extent must be a non-negative whole
-    /// multiple of `res` (within [`LATTICE_TOLERANCE`]).
+    /// A lattice over `[min, max]` with spacing `res`. The box must pass
+    /// [`crate::limits::check_box`]; each extent must be a non-negative whole multiple of `res`
+    /// (within [`LATTICE_TOLERANCE`]); each axis has at most
+    /// [`crate::limits::MAX_POINTS_PER_AXIS`] points and the point count must fit a `usize`.
+    /// (The memory a field over it needs is checked when it is built.)
     pub fn new(min: [f64; 3], max: [f64; 3], res: f64) -> Result<Self> {
         if !(res.is_finite() && res > 0.0) {
             return Err(FifError::InvalidParameter {
@@ -45,17 +77,21 @@ impl Lattice {
                 why: "must be finite and > 0".into(),
             });
         }
+        crate::limits::check_box(min, max)?;
         let mut dims = [0usize; 3];
         for a in 0..3 {
             let (lo, hi) = (min[a], max[a]);
-            if !(lo.is_finite() && hi.is_finite()) || hi < lo {
+            let steps = (hi - lo) / res;
+            if !(steps < crate::limits::MAX_POINTS_PER_AXIS as f64) {
                 return Err(FifError::InvalidParameter {
-                    what: format!("box axis {a}"),
-                    value: format!("[{lo}, {hi}]"),
-                    why: "min and max must be finite with min <= max".into(),
+                    what: format!("box axis {a} extent / resolution"),
+                    value: format!("{} / {res}", hi - lo),
+                    why: format!(
+                        "at most {} points per axis",
+                        crate::limits::MAX_POINTS_PER_AXIS
+                    ),
                 });
             }
-            let steps = (hi - lo) / res;
             let whole = steps.round();
             if (steps - whole).abs() > 1e-6 * whole.max(1.0) {
                 return Err(FifError::InvalidParameter {
@@ -66,6 +102,14 @@ impl Lattice {
             }
             dims[a] = whole as usize + 1;
         }
+        dims[0]
+            .checked_mul(dims[1])
+            .and_then(|n| n.checked_mul(dims[2]))
+            .ok_or_else(|| FifError::InvalidParameter {
+                what: "lattice point count".into(),
+                value: format!("{} x {} x {}", dims[0], dims[1], dims[2]),
+                why: "overflows".into(),
+            })?;
         Ok(Self {
             min,
             max,

@@ -80,8 +80,12 @@ impl GpParams {
             value: v,
             why: why.into(),
         };
-        if self.n_samples == 0 {
-            return Err(bad("n_samples", "0".into(), "must be >= 1"));
+        if !(1..=crate::limits::MAX_GP_SAMPLES).contains(&self.n_samples) {
+            return Err(bad(
+                "n_samples",
+                self.n_samples.to_string(),
+                &format!("must be in 1..={}", crate::limits::MAX_GP_SAMPLES),
+            ));
         }
         for (f, v) in [
             ("length_scale", self.length_scale),

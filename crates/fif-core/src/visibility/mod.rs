@@ -14,7 +14,7 @@ mod polynomial_fit;
 mod sigmoid;
 
 pub use gp::{GpParams, GpVisibility, golden_spiral_axes};
-pub use polynomial::{PolynomialVisibility, QuadraticVisibility};
+pub use polynomial::{MAX_POLYNOMIAL_ORDER, PolynomialVisibility, QuadraticVisibility};
 pub use polynomial_fit::{FitMethod, PolynomialFit, fit_monotone_polynomial};
 pub use sigmoid::sigmoid_visibility;
 

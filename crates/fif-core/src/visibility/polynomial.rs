@@ -279,10 +279,11 @@ impl QuadraticVisibility {
                 why: "half FoV must be in (0, pi) rad".into(),
             });
         }
-        if !v_alpha.is_finite() {
-            return Err(FifError::NotFinite {
+        if !(v_alpha > 0.0 && v_alpha < 1.0) {
+            return Err(FifError::InvalidParameter {
                 what: "quadratic v_alpha".into(),
-                value: v_alpha,
+                value: v_alpha.to_string(),
+                why: "the visibility at the FoV boundary must be in (0, 1)".into(),
             });
         }
         let c = alpha.cos();
