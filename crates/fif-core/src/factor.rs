@@ -107,14 +107,6 @@ impl FactorScratch {
     }
 }
 
-/// Applies the positional map to a row-major `N_v x w` factor: the GP's row-oriented Cholesky
-/// substitution, the identity for polynomials.
-fn apply_map_rows(model: &VisibilityModel, out: &mut [f64], w: usize) {
-    if let VisibilityModel::Gp(gp) = model {
-        gp.solve_rows(out, w);
-    }
-}
-
 /// The positional factor of `kind` at `position` over the admitted `landmarks`, written row-major
 /// (`N_v` rows of `kind.width()` numbers) into `out`. `inv_sigma2 = 1/sigma^2`. Landmarks closer
 /// than [`crate::limits::MIN_LANDMARK_DISTANCE`] to `position` contribute nothing. The admitted
@@ -171,7 +163,7 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
         }
     }
     if acc.gemm || acc.outer || acc.trace {
-        apply_map_rows(model, out, kind.width());
+        model.apply_positional_map_rows(out, kind.width());
     }
 }
 
@@ -253,7 +245,7 @@ fn add_chunk(
             );
             let t = &scratch.traces[..l];
             for (g, o) in out.iter_mut().enumerate() {
-                *o += crate::field::dot(&scratch.samples[g * ld..g * ld + l], t);
+                *o += crate::scalar::dot(&scratch.samples[g * ld..g * ld + l], t);
             }
             acc.trace = true;
         }

@@ -35,14 +35,17 @@
 //! - [`factor`]: positional information factor (eq. `general_info_pif`) and trace factor
 //!   (eq. `general_trace_pif`).
 //! - [`field`]: the lattice, the parallel build, nearest and trilinear queries, incremental update.
-//! - [`map`]: one interface ([`map::InformationMap`]) over the point cloud, the direct (grid-free)
-//!   approximation and the field.
+//! - [`information_map`]: one interface ([`InformationMap`]) over the point cloud, the direct
+//!   (grid-free) approximation ([`direct_map`]), the field, and any of them sampled on a lattice
+//!   ([`sampled`]); [`map`] gathers them. [`rotational`]: the rotational terms `v_r(z)` and their
+//!   derivatives, computed once for all of them.
 //! - [`metric`]: det, log det, smallest eigenvalue, trace, with analytic gradients.
 //! - [`threshold`], [`potential`]: the information threshold and potential cost (Sec. V-B).
 //! - [`io`]: the versioned field file.
 
 pub mod atomic;
 pub mod camera;
+pub mod direct_map;
 pub mod error;
 pub mod factor;
 pub mod fastexp;
@@ -50,6 +53,7 @@ pub mod field;
 pub mod fim;
 pub mod fim_rel_diff;
 pub mod hash;
+pub mod information_map;
 pub mod io;
 pub mod lattice_selection;
 pub mod limits;
@@ -59,6 +63,9 @@ pub mod pointcloud;
 pub mod pose;
 pub mod potential;
 pub mod predicate;
+pub mod rotational;
+pub mod sampled;
+pub mod scalar;
 pub mod simd;
 pub mod spec;
 pub mod stats;
@@ -67,10 +74,11 @@ pub mod threshold;
 pub mod visibility;
 
 pub use camera::PinholeCamera;
+pub use direct_map::DirectMap;
 pub use error::FifError;
 pub use factor::FactorKind;
 pub use field::{Field, Lattice, QueryAt};
-pub use map::{DirectMap, FimWithGradient, InformationMap};
+pub use information_map::{FimWithGradient, InformationMap};
 pub use metric::{Metric, MetricValue};
 pub use pointcloud::PointCloudMap;
 pub use pose::Pose;

@@ -5,7 +5,7 @@
 use crate::camera::PinholeCamera;
 use crate::error::Result;
 use crate::fim::landmark_fim_position_jacobian;
-use crate::map::{FimWithGradient, InformationMap};
+use crate::information_map::{FimWithGradient, InformationMap};
 use crate::pose::Pose;
 use crate::predicate::{AllLandmarks, LandmarkSelector};
 use crate::sym6::{SYM6_LEN, Sym6, axpy, unpack};

@@ -8,7 +8,7 @@
 //! [`crate::DirectMap`] directly.
 
 use crate::error::{FifError, Result};
-use crate::map::InformationMap;
+use crate::information_map::InformationMap;
 use crate::metric::{Metric, mineig};
 use crate::pose::Pose;
 use crate::{Point3, Vector3};

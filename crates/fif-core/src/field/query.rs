@@ -6,9 +6,9 @@
 use super::{FactorScalar, Field};
 use crate::error::{FifError, Result};
 use crate::factor::FactorKind;
-use crate::map::{FimWithGradient, InformationMap, with_buffers};
-use crate::metric::MetricValue;
+use crate::information_map::{FimWithGradient, InformationMap, MetricValue, with_buffers};
 use crate::pose::Pose;
+use crate::rotational::RotationalTerms;
 use crate::sym6::{SYM6_INDEX, SYM6_LEN, Sym6, unpack};
 use crate::visibility::VisibilityApprox;
 use crate::{Matrix6, Vector3};
@@ -72,7 +72,7 @@ impl<S: FactorScalar> Field<S> {
     fn contract_trace(&self, idx: usize, r: &[f64], scale: f64) -> f64 {
         let n = r.len();
         let c = &self.data[idx * n..(idx + 1) * n];
-        scale * super::dot(c, r)
+        scale * crate::scalar::dot(c, r)
     }
 
     fn trace_contraction(&self, idx: usize, r: &[f64], scale: f64) -> f64 {
@@ -80,14 +80,6 @@ impl<S: FactorScalar> Field<S> {
             FactorKind::Information => self.contract_info_trace(idx, r, scale),
             FactorKind::Trace => self.contract_trace(idx, r, scale),
         }
-    }
-}
-
-/// Rotational derivatives `d v_r / d theta_j = z x (d v_r / d z)` under `R <- Exp(dtheta) R`.
-pub(crate) fn rotational_theta_jacobian(z: &Vector3, jz: &[Vector3], out: &mut [[f64; 3]]) {
-    for (o, g) in out.iter_mut().zip(jz) {
-        let c = z.cross(g);
-        *o = [c.x, c.y, c.z];
     }
 }
 
@@ -140,16 +132,11 @@ impl<S: FactorScalar> InformationMap for FieldQuery<'_, S> {
     fn fim_with_gradient(&self, pose: &Pose) -> Result<FimWithGradient> {
         self.require_information()?;
         let f = self.field;
-        let n = f.model.len();
         let t = pose.translation;
-        let z = pose.optical_axis();
-        let mut r = vec![0.0; n];
-        let mut jz = vec![Vector3::zeros(); n];
-        let mut jt = vec![[0.0; 3]; n];
-        f.model.rotational(&z, &mut r);
-        f.model.rotational_jacobian(&z, &mut jz);
-        rotational_theta_jacobian(&z, &jz, &mut jt);
-        let rt: [Vec<f64>; 3] = std::array::from_fn(|j| jt.iter().map(|v| v[j]).collect());
+        let RotationalTerms {
+            rotational: r,
+            dtheta_rotational: rt,
+        } = RotationalTerms::new(&f.model, &pose.optical_axis());
         let mut fim = [0.0; SYM6_LEN];
         let mut dp = [[0.0; SYM6_LEN]; 3];
         let mut dr = [[0.0; SYM6_LEN]; 3];
@@ -213,16 +200,11 @@ impl<S: FactorScalar> InformationMap for FieldQuery<'_, S> {
 
     fn trace_with_gradient(&self, pose: &Pose) -> Result<MetricValue> {
         let f = self.field;
-        let n = f.model.len();
         let t = pose.translation;
-        let z = pose.optical_axis();
-        let mut r = vec![0.0; n];
-        let mut jz = vec![Vector3::zeros(); n];
-        let mut jt = vec![[0.0; 3]; n];
-        f.model.rotational(&z, &mut r);
-        f.model.rotational_jacobian(&z, &mut jz);
-        rotational_theta_jacobian(&z, &jz, &mut jt);
-        let rt: [Vec<f64>; 3] = std::array::from_fn(|j| jt.iter().map(|v| v[j]).collect());
+        let RotationalTerms {
+            rotational: r,
+            dtheta_rotational: rt,
+        } = RotationalTerms::new(&f.model, &pose.optical_axis());
         let mut out = MetricValue {
             value: 0.0,
             d_position: Vector3::zeros(),

@@ -14,7 +14,8 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::error::{FifError, Result};
-use crate::map::{FimWithGradient, InformationMap};
+pub use crate::information_map::MetricValue;
+use crate::information_map::{FimWithGradient, InformationMap};
 use crate::pose::Pose;
 use crate::{Matrix6, Vector3};
 
@@ -115,15 +116,4 @@ impl FromStr for Metric {
                 why: "expected det, logdet, mineig or trace".into(),
             })
     }
-}
-
-/// A metric value with its gradient with respect to position and rotation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MetricValue {
-    /// The metric.
-    pub value: f64,
-    /// `d s / d t_wc`.
-    pub d_position: Vector3,
-    /// `d s / d theta` for `R_wc <- Exp(theta) R_wc`.
-    pub d_rotation: Vector3,
 }

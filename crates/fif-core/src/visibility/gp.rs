@@ -338,6 +338,9 @@ impl VisibilityApprox for GpVisibility {
             *o = a * (k_s * s * (1.0 - s));
         }
     }
+    fn apply_positional_map_rows(&self, data: &mut [f64], width: usize) {
+        self.solve_rows(data, width);
+    }
     fn apply_positional_map(&self, data: &mut [f64], cols: usize) {
         let n = self.axes.len();
         let mut view = DMatrixViewMut::from_slice(data, n, cols);

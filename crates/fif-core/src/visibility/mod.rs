@@ -60,6 +60,9 @@ pub trait VisibilityApprox {
     fn positional_samples_jacobian(&self, u: &Vector3, out: &mut [Vector3]);
     /// Applies `A` in place to the column-major `N_v x cols` matrix `data`.
     fn apply_positional_map(&self, data: &mut [f64], cols: usize);
+    /// Applies `A` in place to the row-major `N_v x width` matrix `data` (a factor as the field
+    /// stores it: one row of `width` numbers per component). The identity unless overridden.
+    fn apply_positional_map_rows(&self, _data: &mut [f64], _width: usize) {}
     /// `v_p(u) = A s(u)`.
     fn positional(&self, u: &Vector3, out: &mut [f64]) {
         self.positional_samples(u, out);
@@ -128,6 +131,9 @@ impl VisibilityApprox for VisibilityModel {
     }
     fn apply_positional_map(&self, data: &mut [f64], cols: usize) {
         dispatch!(self, m => m.apply_positional_map(data, cols))
+    }
+    fn apply_positional_map_rows(&self, data: &mut [f64], width: usize) {
+        dispatch!(self, m => m.apply_positional_map_rows(data, width))
     }
     fn name(&self) -> String {
         dispatch!(self, m => m.name())
