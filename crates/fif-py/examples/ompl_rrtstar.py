@@ -1,0 +1,185 @@
+"""Perception-aware RRT* with OMPL and the Fisher Information Field.
+
+Plans a camera-carrying robot through the procedural warehouse (state: position + yaw, as in the
+paper's Sec. VI-B) with OMPL's RRT*, whose state validity checker accepts a state only when it is
+clear of the boxes AND the camera there localizes well enough: the information metric (det of
+the FIM) is at least the threshold ``eps`` of Sec. V-B. The same problem is solved with the field
+(``fif.Field``, constant time per check) and with the exact point cloud (``fif.PointCloud``,
+linear in the landmarks); planning time, validity checks and the time per check are printed, and
+the paths are drawn as an SVG top view.
+
+    pip install ./crates/fif-py ompl
+    python crates/fif-py/examples/ompl_rrtstar.py --seconds 5 --out rrt_top.svg
+
+Landmarks are sampled on the faces of the warehouse's boxes (their view direction is the face
+normal, admitted within 60 deg, as the paper's view filter), so the example needs no mapping run.
+"""
+
+import argparse
+import time
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+import fif
+
+# The camera looks along the body x axis (the paper's T_BC): camera z = body x, camera x =
+# -body y, camera y = -body z.
+R_BC = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+Z_BAND = (1.5, 3.5)
+RADIUS = 0.8
+
+
+def face_landmarks(scene, n, rng):
+    """`n` points on the visible faces of the scene's boxes, with their outward normals."""
+    boxes = scene.boxes()
+    faces = []
+    for lo, hi in boxes:
+        for axis in range(3):
+            for side, coord in ((-1.0, lo[axis]), (1.0, hi[axis])):
+                other = [a for a in range(3) if a != axis]
+                area = np.prod(hi[other] - lo[other])
+                faces.append((lo, hi, axis, side, coord, area))
+    areas = np.array([f[5] for f in faces])
+    pick = rng.choice(len(faces), size=n, p=areas / areas.sum())
+    points, normals = np.zeros((n, 3)), np.zeros((n, 3))
+    for k, i in enumerate(pick):
+        lo, hi, axis, side, coord, _ = faces[i]
+        p = rng.uniform(lo, hi)
+        p[axis] = coord + side * 1e-3
+        points[k] = p
+        normals[k, axis] = side
+    # Keep points in free space (not inside another box) and inside the building.
+    keep = scene.signed_distance(points) > 0
+    return points[keep], normals[keep]
+
+
+def camera_pose(x, y, z, yaw):
+    c, s = np.cos(yaw), np.sin(yaw)
+    m = np.eye(4)
+    m[:3, :3] = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ R_BC
+    m[:3, 3] = [x, y, z]
+    return m
+
+
+def plan(info_map, eps, scene, start, goal, seconds, bounds):
+    space = ob.CompoundStateSpace()
+    r3 = ob.RealVectorStateSpace(3)
+    b = ob.RealVectorBounds(3)
+    for i, (lo, hi) in enumerate(bounds):
+        b.setLow(i, lo)
+        b.setHigh(i, hi)
+    r3.setBounds(b)
+    space.addSubspace(r3, 1.0)
+    space.addSubspace(ob.SO2StateSpace(), 0.5)
+    checks = [0, 0.0]
+
+    def valid(state):
+        t0 = time.perf_counter()
+        p = state[0]
+        x, y, z, yaw = p[0], p[1], p[2], state[1].value
+        ok = scene.signed_distance(np.array([[x, y, z]]))[0] >= RADIUS
+        if ok:
+            ok = info_map.metric(camera_pose(x, y, z, yaw), "det") >= eps
+        checks[0] += 1
+        checks[1] += time.perf_counter() - t0
+        return bool(ok)
+
+    ss = og.SimpleSetup(space)
+    ss.setStateValidityChecker(valid)
+    s, g = space.allocState(), space.allocState()
+    for st, v in ((s, start), (g, goal)):
+        st[0][0], st[0][1], st[0][2] = v[:3]
+        st[1].value = v[3]
+    ss.setStartAndGoalStates(s, g)
+    planner = og.RRTstar(ss.getSpaceInformation())
+    planner.setRange(4.0)
+    ss.setPlanner(planner)
+    t0 = time.perf_counter()
+    status = ss.solve(seconds)
+    wall = time.perf_counter() - t0
+    exact = bool(ss.haveExactSolutionPath())
+    path = ss.getSolutionPath()
+    pts = [(path.getState(i)[0][0], path.getState(i)[0][1]) for i in range(path.getStateCount())]
+    return dict(status=str(status), exact=exact, wall=wall, checks=checks[0],
+                check_us=1e6 * checks[1] / max(checks[0], 1), length=path.length(), path=pts)
+
+
+def localizable(info_map, eps, scene, x, y, z):
+    """The first yaw (10 deg steps) at which (x, y, z) is a valid state, or None."""
+    if scene.signed_distance(np.array([[x, y, z]]))[0] < RADIUS:
+        return None
+    for yaw in np.deg2rad(np.arange(-180, 180, 10)):
+        if info_map.metric(camera_pose(x, y, z, yaw), "det") >= eps:
+            return float(yaw)
+    return None
+
+
+def svg(scene, results, path):
+    boxes = scene.boxes()
+    lo, hi = boxes[:, 0, :2].min(axis=0), boxes[:, 1, :2].max(axis=0)
+    w, h, k = hi[0] - lo[0], hi[1] - lo[1], 16.0
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w * k + 180:.0f}" height="{h * k:.0f}">']
+    for b0, b1 in boxes:
+        if b1[2] - b0[2] < 0.5 or (b1[0] - b0[0]) * (b1[1] - b0[1]) > 0.5 * w * h:
+            continue  # floor, ceiling
+        out.append(f'<rect x="{(b0[0] - lo[0]) * k:.1f}" y="{(hi[1] - b1[1]) * k:.1f}" width="{(b1[0] - b0[0]) * k:.1f}" '
+                   f'height="{(b1[1] - b0[1]) * k:.1f}" fill="#bbb"/>')
+    for j, (name, color) in enumerate((("field", "#1a9850"), ("point cloud", "#d73027"))):
+        pts = " ".join(f"{(x - lo[0]) * k:.1f},{(hi[1] - y) * k:.1f}" for x, y in results[name]["path"])
+        out.append(f'<polyline points="{pts}" fill="none" stroke="{color}" stroke-width="2"/>')
+        out.append(f'<text x="{w * k + 10:.0f}" y="{20 + 18 * j}" fill="{color}" font-size="14">{name}</text>')
+    out.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(out))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seconds", type=float, default=5.0, help="RRT* budget per map")
+    ap.add_argument("--landmarks", type=int, default=4000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default="ompl_rrtstar_top.svg")
+    a = ap.parse_args()
+    ou.setLogLevel(ou.LOG_WARN)
+    rng = np.random.default_rng(a.seed)
+    scene = fif.Scene.warehouse(a.seed)
+    lm, normals = face_landmarks(scene, a.landmarks, rng)
+    box = ((1.0, 1.0, Z_BAND[0] - 0.5), (49.0, 29.0, Z_BAND[1] + 0.5))
+    t0 = time.perf_counter()
+    field = fif.Field.build(lm, "gp:70", box[0], box[1], 1.0, view_dirs=normals, range=(0.1, 30.0))
+    build_s = time.perf_counter() - t0
+    cloud = fif.PointCloud(lm, range=(0.1, 30.0))
+    eps = fif.threshold("gp:70", "det", m=10, d_min=1.0, d_max=3.0)
+    print(f"{len(lm)} landmarks; field {field.model} over {field.lattice[3]} points built in {build_s:.1f} s "
+          f"({field.nbytes / 1e6:.0f} MB); eps(det) = {eps:.3g}")
+    start, goal = None, None
+    for x, y in ((3.0, 3.0), (3.0, 15.0), (6.0, 27.0)):
+        yaw = localizable(field, eps, scene, x, y, 2.5)
+        if yaw is not None:
+            start = (x, y, 2.5, yaw)
+            break
+    for x, y in ((47.0, 27.0), (47.0, 15.0), (44.0, 3.0)):
+        yaw = localizable(field, eps, scene, x, y, 2.5)
+        if yaw is not None:
+            goal = (x, y, 2.5, yaw)
+            break
+    if start is None or goal is None:
+        raise SystemExit("no localizable start or goal: try another --seed or more --landmarks")
+    bounds = [(box[0][0], box[1][0]), (box[0][1], box[1][1]), Z_BAND]
+    results = {}
+    for name, m in (("field", field), ("point cloud", cloud)):
+        r = plan(m, eps, scene, start, goal, a.seconds, bounds)
+        results[name] = r
+        print(f"{name:>11}: {r['status']:<16} exact={r['exact']!s:<5} {r['checks']:>7} validity checks in "
+              f"{r['wall']:.1f} s, {r['check_us']:.1f} us per check, path {r['length']:.1f} m")
+    ratio = results["point cloud"]["check_us"] / results["field"]["check_us"]
+    print(f"per validity check the point cloud costs {ratio:.1f}x the field")
+    svg(scene, results, a.out)
+    print(f"top view -> {a.out}")
+
+
+if __name__ == "__main__":
+    main()

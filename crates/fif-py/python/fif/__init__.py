@@ -1,0 +1,239 @@
+"""The Fisher Information Field from Python.
+
+A voxel map that answers "how well can a camera at this 6-DoF pose localize against the known
+landmarks?" in constant time and differentiably (Zhang & Scaramuzza, *Fisher Information Field:
+an Efficient and Differentiable Map for Perception-aware Planning*). The work is done in Rust
+(`fif-core`); this package converts numpy arrays in and out.
+
+Conventions (as the Rust crate and the ``fif`` CLI): a pose ``T_wc`` is camera-to-world, given as a
+row ``[tx, ty, tz, qw, qx, qy, qz]`` (Hamilton quaternion of ``R_wc``, norm within 1e-6 of 1) or a
+4x4 matrix; the camera looks along its z axis (x right, y down); FIMs are ordered
+``[delta_t; delta_theta]`` under the global perturbation ``T <- Exp(xi) T``; gradients are with
+respect to ``t_wc`` and to ``R_wc <- Exp(dtheta) R_wc``.
+
+Arrays of any real dtype (float32 included) and any memory layout are converted to contiguous
+float64. Batches release the GIL and run in parallel. A single pose (shape ``(7,)`` or ``(4, 4)``)
+gives results without the batch axis.
+"""
+
+from __future__ import annotations
+
+import numpy as _np
+
+from . import _fif
+from ._fif import Camera, FieldFileError, Model, Scene, __version__
+
+__all__ = [
+    "Camera",
+    "Model",
+    "Field",
+    "PointCloud",
+    "Scene",
+    "FieldFileError",
+    "threshold",
+    "potential",
+    "METRICS",
+    "__version__",
+]
+
+#: The metrics ``metric()`` takes.
+METRICS = ("det", "logdet", "mineig", "trace")
+
+
+def _float64(x, name):
+    try:
+        a = _np.asarray(x, dtype=_np.float64)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"{name}: cannot be read as float64 numbers ({e})") from None
+    return _np.ascontiguousarray(a)
+
+
+def _points(x, name):
+    a = _float64(x, name)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"{name} must have shape (N, 3), got {a.shape}")
+    return a
+
+
+def _poses(poses):
+    """(flat float64 array, batch shape, single) for (M, 7), (M, 4, 4), (7,) or (4, 4)."""
+    a = _float64(poses, "poses")
+    single = a.shape in ((7,), (4, 4))
+    if single:
+        a = a[None, ...]
+    if not (a.ndim == 2 and a.shape[1] == 7) and not (a.ndim == 3 and a.shape[1:] == (4, 4)):
+        raise ValueError(
+            "poses must have shape (M, 7) [tx, ty, tz, qw, qx, qy, qz] or (M, 4, 4), "
+            f"got {_np.shape(poses)}"
+        )
+    return a.reshape(-1), list(a.shape), single
+
+
+def _unbatch(out, single):
+    if not single:
+        return out
+    if isinstance(out, tuple):
+        return tuple(o[0] for o in out)
+    return out[0]
+
+
+class _Map:
+    """Batch queries shared by :class:`Field` and :class:`PointCloud`."""
+
+    _default_at = "trilinear"
+
+    def fim(self, poses, at=None, outside="raise"):
+        """The 6x6 FIMs at ``poses``: shape ``(M, 6, 6)`` (``(6, 6)`` for one pose).
+
+        ``at``: ``"trilinear"`` (default for a field) or ``"nearest"``; the point cloud is exact
+        (``"direct"``). ``outside``: ``"raise"`` (default) raises ``ValueError`` for a pose outside
+        the field's box; ``"nan"`` gives NaN there (see :meth:`Field.covers` for the mask).
+        """
+        flat, shape, single = _poses(poses)
+        out = self._inner._fim(flat, shape, at or self._default_at, outside)
+        return _unbatch(out, single)
+
+    def metric(self, poses, metric="logdet", grad=False, at=None, outside="raise"):
+        """A metric (``"det"``, ``"logdet"``, ``"mineig"``, ``"trace"``) at ``poses``: shape ``(M,)``.
+
+        With ``grad=True``, ``(value (M,), d_position (M, 3), d_rotation (M, 3))``: the analytic
+        gradient with respect to ``t_wc`` and to ``R_wc <- Exp(dtheta) R_wc``.
+        """
+        flat, shape, single = _poses(poses)
+        out = self._inner._metric(flat, shape, metric, grad, at or self._default_at, outside)
+        return _unbatch(out, single)
+
+    def trace(self, poses, grad=False, at=None, outside="raise"):
+        """``metric(poses, "trace", ...)`` (the only metric of a trace field)."""
+        return self.metric(poses, "trace", grad=grad, at=at, outside=outside)
+
+
+class Field(_Map):
+    """A built Fisher Information Field over a box (the same file as ``fif build``)."""
+
+    def __init__(self, inner):
+        self._inner = inner
+
+    @classmethod
+    def build(
+        cls,
+        landmarks,
+        model,
+        box_min,
+        box_max,
+        res,
+        camera=None,
+        gp_params=None,
+        view_dirs=None,
+        view_cone_deg=60.0,
+        range=(0.0, float("inf")),
+        sigma=1.0,
+        f32=False,
+        threads=None,
+        memory_budget=None,
+    ):
+        """Builds a field from ``(N, 3)`` landmarks.
+
+        ``model``: a string or :class:`Model` (``"quad:0.5"``, ``"gp:70"``, ``"poly:4"``,
+        ``"gp-trace:70"``, ...). The lattice is ``box_min + k res`` per axis, both ends included
+        (each extent a whole multiple of ``res``). ``camera`` sets the quadratic's and polynomial's
+        FoV; ``gp_params`` is the JSON text of a GP parameter file (default: the shipped one for
+        N_s). ``view_dirs`` (``(N, 3)``, landmark towards the cameras that saw it) admits a landmark
+        only within ``view_cone_deg`` of it; ``range = (min, max)`` admits by distance.
+        ``threads``: worker threads (default: all cores). ``memory_budget``: most bytes of factor
+        storage (refused above it, before allocation).
+        """
+        lm = _points(landmarks, "landmarks")
+        dirs = None if view_dirs is None else _points(view_dirs, "view_dirs")
+        inner = _fif.Field.build(
+            lm,
+            str(model),
+            tuple(float(v) for v in box_min),
+            tuple(float(v) for v in box_max),
+            float(res),
+            camera,
+            gp_params,
+            dirs,
+            float(view_cone_deg),
+            (float(range[0]), float(range[1])),
+            float(sigma),
+            bool(f32),
+            threads,
+            memory_budget,
+        )
+        return cls(inner)
+
+    @classmethod
+    def load(cls, path):
+        """Loads a field file (checksum and header validated; ``FieldFileError`` if malformed)."""
+        return cls(_fif.Field.load(str(path)))
+
+    def save(self, path):
+        """Saves atomically (readable by ``fif eval --field``)."""
+        self._inner.save(str(path))
+
+    def covers(self, positions):
+        """Whether each ``(M, 3)`` position (or the positions of ``(M, 7)`` poses) is in the box."""
+        a = _float64(positions, "positions")
+        if a.ndim == 2 and a.shape[1] == 7:
+            a = _np.ascontiguousarray(a[:, :3])
+        return self._inner.covers(_points(a, "positions"))
+
+    def add_landmarks(self, landmarks):
+        """Adds the contribution of new landmarks (all admitted)."""
+        self._inner.add_landmarks(_points(landmarks, "landmarks"))
+
+    def remove_landmarks(self, landmarks):
+        """Subtracts landmarks that were added (all admitted)."""
+        self._inner.remove_landmarks(_points(landmarks, "landmarks"))
+
+    @property
+    def model(self):
+        """The model string, e.g. ``"gp:70"`` or ``"quad-trace:0.5"``."""
+        return self._inner.model
+
+    @property
+    def lattice(self):
+        """``(box_min, box_max, res, dims)``."""
+        return self._inner.lattice_box
+
+    @property
+    def precision(self):
+        """``"f64"`` or ``"f32"``."""
+        return self._inner.precision
+
+    @property
+    def nbytes(self):
+        """Bytes of factor storage."""
+        return self._inner.nbytes
+
+    def __repr__(self):
+        return repr(self._inner)
+
+
+class PointCloud(_Map):
+    """The exact map: every landmark through the pinhole camera (linear in the landmarks)."""
+
+    _default_at = "direct"
+
+    def __init__(self, landmarks, camera=None, range=(0.0, float("inf")), sigma=1.0):
+        self._inner = _fif.PointCloud(
+            _points(landmarks, "landmarks"), camera, (float(range[0]), float(range[1])), float(sigma)
+        )
+
+    def visible_count(self, poses):
+        """Landmarks inside the image at each pose."""
+        flat, shape, single = _poses(poses)
+        return _unbatch(self._inner._visible_count(flat, shape), single)
+
+
+def threshold(model, metric="det", m=10, d_min=1.0, d_max=3.0, sets=50, seed=0, camera=None):
+    """The information threshold ``eps_FIM`` of Sec. V-B (as ``fif threshold``)."""
+    return _fif.threshold(str(model), metric, int(m), float(d_min), float(d_max), int(sets), int(seed), camera)
+
+
+def potential(values, epsilon, derivative=False):
+    """The information potential of Sec. V-B (or its derivative) at each metric value."""
+    v = _float64(values, "values")
+    shape = v.shape
+    return _fif.potential(v.reshape(-1), float(epsilon), bool(derivative)).reshape(shape)

@@ -1,0 +1,111 @@
+"""Type stubs of the `fif` package (the Fisher Information Field from Python)."""
+
+from os import PathLike
+from typing import Literal, Optional, Sequence, Tuple, Union, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+METRICS: Tuple[str, ...]
+
+ArrayLike = npt.ArrayLike
+Metric = Literal["det", "logdet", "mineig", "trace"]
+At = Literal["nearest", "trilinear", "direct"]
+Outside = Literal["raise", "nan"]
+Vec3 = Sequence[float]
+
+class FieldFileError(ValueError): ...
+
+class Camera:
+    def __init__(
+        self,
+        fx: float = 320.0,
+        fy: float = 320.0,
+        cx: float = 320.0,
+        cy: float = 240.0,
+        width: float = 640.0,
+        height: float = 480.0,
+    ) -> None: ...
+    @property
+    def half_hfov(self) -> float: ...
+
+class Model:
+    @staticmethod
+    def parse(s: str) -> Model: ...
+    @property
+    def is_trace(self) -> bool: ...
+
+class _Map:
+    def fim(self, poses: ArrayLike, at: Optional[At] = None, outside: Outside = "raise") -> np.ndarray: ...
+    @overload
+    def metric(
+        self, poses: ArrayLike, metric: Metric = "logdet", grad: Literal[False] = False,
+        at: Optional[At] = None, outside: Outside = "raise",
+    ) -> np.ndarray: ...
+    @overload
+    def metric(
+        self, poses: ArrayLike, metric: Metric, grad: Literal[True],
+        at: Optional[At] = None, outside: Outside = "raise",
+    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+    def trace(
+        self, poses: ArrayLike, grad: bool = False, at: Optional[At] = None, outside: Outside = "raise"
+    ) -> Union[np.ndarray, Tuple[np.ndarray, np.ndarray, np.ndarray]]: ...
+
+class Field(_Map):
+    @classmethod
+    def build(
+        cls,
+        landmarks: ArrayLike,
+        model: Union[str, Model],
+        box_min: Vec3,
+        box_max: Vec3,
+        res: float,
+        camera: Optional[Camera] = None,
+        gp_params: Optional[str] = None,
+        view_dirs: Optional[ArrayLike] = None,
+        view_cone_deg: float = 60.0,
+        range: Tuple[float, float] = (0.0, float("inf")),
+        sigma: float = 1.0,
+        f32: bool = False,
+        threads: Optional[int] = None,
+        memory_budget: Optional[int] = None,
+    ) -> Field: ...
+    @classmethod
+    def load(cls, path: Union[str, PathLike]) -> Field: ...
+    def save(self, path: Union[str, PathLike]) -> None: ...
+    def covers(self, positions: ArrayLike) -> np.ndarray: ...
+    def add_landmarks(self, landmarks: ArrayLike) -> None: ...
+    def remove_landmarks(self, landmarks: ArrayLike) -> None: ...
+    @property
+    def model(self) -> str: ...
+    @property
+    def lattice(self) -> Tuple[Tuple[float, float, float], Tuple[float, float, float], float, Tuple[int, int, int]]: ...
+    @property
+    def precision(self) -> str: ...
+    @property
+    def nbytes(self) -> int: ...
+
+class PointCloud(_Map):
+    def __init__(
+        self,
+        landmarks: ArrayLike,
+        camera: Optional[Camera] = None,
+        range: Tuple[float, float] = (0.0, float("inf")),
+        sigma: float = 1.0,
+    ) -> None: ...
+    def visible_count(self, poses: ArrayLike) -> np.ndarray: ...
+
+class Scene:
+    @staticmethod
+    def warehouse(seed: int = 0) -> Scene: ...
+    @staticmethod
+    def room(seed: int = 0) -> Scene: ...
+    def boxes(self) -> np.ndarray: ...
+    def signed_distance(self, points: ArrayLike) -> np.ndarray: ...
+
+def threshold(
+    model: Union[str, Model], metric: Metric = "det", m: int = 10, d_min: float = 1.0,
+    d_max: float = 3.0, sets: int = 50, seed: int = 0, camera: Optional[Camera] = None,
+) -> float: ...
+def potential(values: ArrayLike, epsilon: float, derivative: bool = False) -> np.ndarray: ...

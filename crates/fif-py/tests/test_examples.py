@@ -1,0 +1,39 @@
+"""The worked examples run as a user would run them (a user-level test that the package works in
+a real planner): OMPL's RRT* with the field as its state validity check, and the timing script."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import cli_path
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def test_ompl_rrtstar_plans_with_the_field_and_the_point_cloud(tmp_path):
+    pytest.importorskip("ompl", reason="OMPL's wheel (pip install ompl) is in requirements-dev.txt")
+    out = tmp_path / "top.svg"
+    r = subprocess.run(
+        [sys.executable, str(EXAMPLES / "ompl_rrtstar.py"), "--seconds", "1.5", "--out", str(out)],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    lines = {l.split(":")[0].strip(): l for l in r.stdout.splitlines() if ":" in l}
+    assert "exact=True" in lines["field"], r.stdout
+    assert "validity checks" in lines["point cloud"], r.stdout
+    assert out.read_text().count("<polyline") == 2
+
+
+def test_timing_script_prints_the_table():
+    cli = cli_path()
+    if cli is None:
+        pytest.fail("the fif CLI is needed: cargo build --release --bin fif, or set FIF_CLI")
+    r = subprocess.run(
+        [sys.executable, str(EXAMPLES / "timing.py"), "--cli", cli],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = [l for l in r.stdout.splitlines() if l.startswith("| det") or l.startswith("| FIM")]
+    assert len(rows) == 2 and "n/a" not in r.stdout, r.stdout
