@@ -5,6 +5,9 @@
 //! subcommand (`commands`). Every failure exits with status 2 and one line naming the file, row,
 //! option and value; nothing panics on input.
 
+// The doc comments are clap's --help text, whose `<placeholders>` rustdoc would read as HTML.
+#![allow(rustdoc::invalid_html_tags)]
+
 mod args;
 mod commands;
 mod memory;

@@ -15,7 +15,7 @@
 //!
 //! Inside these bounds a result can still overflow for absurd combinations (a million landmarks
 //! a micrometre away at sigma 1e-6); every build and query result is checked to be finite, and a
-//! non-finite one is an error ([`crate::FifError::NonFinite`]), never a number.
+//! non-finite one is an error ([`crate::FifError::NotFinite`]), never a number.
 
 use crate::error::{FifError, Result};
 use crate::{Point3, Vector3};

@@ -8,7 +8,7 @@ use crate::{Matrix6, Vector3};
 
 /// Any map sampled on a lattice with the query's rotation: `Nearest` evaluates it at the nearest
 /// lattice point, `Trilinear` interpolates its FIMs at the 8 corners of the cell. For a
-/// [`DirectMap`] this is what a built field computes; for the point cloud it is the reference that
+/// [`crate::DirectMap`] this is what a built field computes; for the point cloud it is the reference that
 /// isolates the visibility model from the discretisation.
 #[derive(Debug, Clone, Copy)]
 pub struct SampledAt<M> {

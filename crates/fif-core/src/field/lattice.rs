@@ -82,7 +82,8 @@ impl Lattice {
         for a in 0..3 {
             let (lo, hi) = (min[a], max[a]);
             let steps = (hi - lo) / res;
-            if !(steps < crate::limits::MAX_POINTS_PER_AXIS as f64) {
+            // NaN cannot occur (finite box, res > 0); `>=` also refuses an infinite ratio.
+            if steps >= crate::limits::MAX_POINTS_PER_AXIS as f64 {
                 return Err(FifError::InvalidParameter {
                     what: format!("box axis {a} extent / resolution"),
                     value: format!("{} / {res}", hi - lo),
