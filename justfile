@@ -31,6 +31,8 @@ check:
     cargo clippy --release --workspace --all-targets
 
 # --- Simulation experiments (Section VI-A); each writes results/<name>/ and figures/ ---
+# (harness binaries: `--quick` lays experiments/config/<name>.quick.toml over the config and writes
+# under out/quick/; `--out ROOT`, `--only CASE`, `--shard i/n`; see experiments/README.md)
 
 # Table tb:sim_fim_acc.
 accuracy *ARGS:
@@ -56,8 +58,8 @@ visibility-models *ARGS:
 results-page:
     cargo run --release -p fif-experiments --bin results_page
 
-# Every simulation experiment, then the results page. `--quick` gives the CI-sized run: it overwrites
-# results/ and figures/ with CI-sized output (`git checkout results figures` restores the committed full runs).
+# Every simulation experiment, then the results page. `--quick` gives the CI-sized run, written under
+# out/quick/ (the committed results/ and figures/ are not touched; the page here reads results/).
 sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (optimal-views ARGS) (smoothness ARGS) (visibility-models ARGS) results-page
 
 # Fit the GP hyperparameters for every shipped N_s and overwrite crates/fif-core/data/gp/ (the command that made them).

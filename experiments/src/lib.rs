@@ -1,12 +1,27 @@
-//! Shared pieces of the experiment binaries: map names in the paper's notation, configs,
-//! statistics, output locations and progress.
+//! The paper's experiments on one harness (see `experiments/README.md`).
 //!
-//! Every binary takes `--config FILE` (TOML; defaults are the paper's protocol), `--quick` (a
-//! small run for CI), `--out DIR` (default `results/<experiment>`) and `--figures DIR` (default
-//! `figures/`). Each run writes its raw data and `summary.csv` (CSV + Parquet) and `run.json`
-//! (config, seed, git revision, machine) under `--out`, and PNG + SVG figures under `--figures`.
+//! - [`harness`]: the [`harness::Experiment`] trait and the one runner (CLI, config + quick
+//!   overlay, resume per case, parallel cases, `--shard`, provenance, tables from rows);
+//! - [`layout`]: the only code that knows result paths; [`paper`]: the paper's numbers;
+//! - one module per experiment ([`accuracy`], [`timing`], [`optimal_views`], [`smoothness`],
+//!   [`visibility_models`]), each with its section of the results page ([`page`]);
+//! - [`planning`]: the planning experiments' set-up (map variants, the warehouse world, field
+//!   builds); the planning binaries (`map_warehouse`, `rrt`, `trajopt`, `plan_eval`) still take
+//!   the older [`CommonArgs`] (`--config`, `--quick`, `--out DIR`, `--figures DIR`).
+//! - shared helpers: map names in the paper's notation ([`MapName`]), statistics, progress.
 
+pub mod accuracy;
+pub mod harness;
+pub mod layout;
+pub mod optimal_views;
+pub mod page;
+pub mod paper;
 pub mod planning;
+pub mod smoothness;
+#[cfg(test)]
+mod testdir;
+pub mod timing;
+pub mod visibility_models;
 
 use std::path::PathBuf;
 use std::str::FromStr;
@@ -137,52 +152,11 @@ impl MapName {
     }
 }
 
-/// The paper's simulation lattice: 9 x 9 x 4 m at 0.5 m.
-pub fn paper_lattice() -> Lattice {
-    Lattice::new(
-        fif_sim::PAPER_FIELD_MIN,
-        fif_sim::PAPER_FIELD_MAX,
-        fif_sim::PAPER_RESOLUTION,
-    )
-    .expect("the paper's box is valid")
-}
-
-/// The pose box: 0.8x the field range (the original protocol).
-pub fn paper_pose_box() -> ([f64; 3], [f64; 3]) {
-    (
-        fif_sim::PAPER_FIELD_MIN.map(|v| 0.8 * v),
-        fif_sim::PAPER_FIELD_MAX.map(|v| 0.8 * v),
-    )
-}
+pub use fif_sim::{paper_box_landmarks, paper_lattice, paper_pose_box};
 
 /// Parses map names (the configs' `maps` lists).
 pub fn parse_maps(names: &[String]) -> Result<Vec<MapName>, String> {
     names.iter().map(|m| m.parse()).collect()
-}
-
-/// The simulation setting most experiments share: the paper's `n` uniform landmarks (seeded), its
-/// lattice, and `n_poses` random poses in 0.8x the field range (seeded).
-#[derive(Debug, Clone)]
-pub struct Setting {
-    /// Landmarks uniform in the paper's 10 x 10 x 5 m box.
-    pub landmarks: Vec<Point3>,
-    /// The 9 x 9 x 4 m lattice at 0.5 m.
-    pub lattice: Lattice,
-    /// Random query poses.
-    pub poses: Vec<fif_core::Pose>,
-}
-
-impl Setting {
-    /// The setting for these counts and seeds.
-    pub fn paper(n_landmarks: usize, landmark_seed: u64, n_poses: usize, pose_seed: u64) -> Self {
-        let landmarks = paper_box_landmarks(n_landmarks, landmark_seed);
-        let (lo, hi) = paper_pose_box();
-        Self {
-            landmarks,
-            lattice: paper_lattice(),
-            poses: fif_sim::random_poses(n_poses, lo, hi, pose_seed),
-        }
-    }
 }
 
 /// The exact point-cloud map of `landmarks` (the paper's camera, all landmarks admitted).
@@ -194,16 +168,6 @@ pub fn point_cloud(landmarks: &[Point3]) -> Result<fif_core::PointCloudMap, Stri
         1.0,
     )
     .map_err(|e| e.to_string())
-}
-
-/// The paper's box with `n` uniform landmarks (seeded).
-pub fn paper_box_landmarks(n: usize, seed: u64) -> Vec<Point3> {
-    fif_sim::uniform_box(
-        n,
-        fif_sim::PAPER_LANDMARK_MIN,
-        fif_sim::PAPER_LANDMARK_MAX,
-        seed,
-    )
 }
 
 /// Writes `summary` as `out/summary.{csv,parquet}` and prints it as Markdown.

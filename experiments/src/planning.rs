@@ -17,9 +17,9 @@ use fif_core::threshold::information_threshold;
 use fif_core::visibility::QuadraticVisibility;
 use fif_core::{
     DirectMap, DistanceRange, FactorKind, Field, GpVisibility, LandmarkSelector, Lattice, Metric,
-    MetricValue, PinholeCamera, Point3, PointCloudMap, Pose, QueryAt, Vector3, ViewCone,
-    VisibilityModel,
+    PinholeCamera, Point3, PointCloudMap, Vector3, ViewCone, VisibilityModel,
 };
+use fif_plan::objective::{InformationObjective, ObjectiveMap};
 use fif_scene::{LineOfSight, Scene, TextureKind};
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -70,6 +70,25 @@ impl MapVariant {
     /// A file-name form of the label: `no-info`, `pc-det`, `quad-det-0.5`.
     pub fn slug(&self) -> String {
         self.label().to_lowercase().replace(' ', "-")
+    }
+
+    /// The variant of a [`MapVariant::slug`] (`no-info`, `pc-det`, `quad-trace-0.5`).
+    pub fn from_slug(slug: &str) -> Result<Self, String> {
+        if slug == "no-info" {
+            return Ok(MapVariant::NoInfo);
+        }
+        let label = match slug.split_once('-') {
+            Some(("pc", rest)) => format!("PC-{rest}"),
+            Some(("gp", rest)) => format!("GP-{rest}"),
+            Some(("quad", rest)) => format!("Quad-{rest}"),
+            _ => return Err(format!("'{slug}' is not a map variant's folder name")),
+        };
+        let v = Self::parse(&label)?;
+        if v.slug() == slug {
+            Ok(v)
+        } else {
+            Err(format!("'{slug}' is not a map variant's folder name"))
+        }
     }
 
     /// Parses a label (see [`MapVariant::label`]); only `det` and `trace` are planning metrics.
@@ -337,106 +356,30 @@ impl LandmarkSelector for WarehouseSelector {
 
 /// [`WarehouseSelector`] evaluated once at every lattice point (a bit per point and landmark),
 /// shared by the field builds; other positions fall back to the full check.
-#[derive(Debug, Clone)]
-pub struct LatticeSelection {
-    lattice: Lattice,
-    n_landmarks: usize,
-    bits: Vec<u64>,
-    fallback: WarehouseSelector,
-}
+pub type LatticeSelection = fif_core::lattice_selection::LatticeSelection<WarehouseSelector>;
 
-impl LatticeSelection {
-    /// Evaluates `selector` at every point of `lattice` (in parallel).
-    pub fn compute(lattice: &Lattice, landmarks: &[Point3], selector: WarehouseSelector) -> Self {
-        use rayon::prelude::*;
-        let n = landmarks.len();
-        let words = n.div_ceil(64);
-        let mut bits = vec![0u64; lattice.len() * words];
-        bits.par_chunks_mut(words.max(1))
-            .enumerate()
-            .for_each(|(k, row)| {
-                let p = lattice.point_flat(k);
-                for (i, l) in landmarks.iter().enumerate() {
-                    if selector.admits(&p, i, l) {
-                        row[i / 64] |= 1 << (i % 64);
-                    }
-                }
-            });
-        Self {
-            lattice: *lattice,
-            n_landmarks: n,
-            bits,
-            fallback: selector,
-        }
-    }
+pub use fif_plan::objective::{LOG_DET_OFFSET, planning_log_det};
 
-    /// Mean number of admitted landmarks per lattice point.
-    pub fn mean_admitted(&self) -> f64 {
-        let total: u64 = self.bits.iter().map(|w| w.count_ones() as u64).sum();
-        total as f64 / self.lattice.len().max(1) as f64
-    }
+/// The information objective of a planning map: the point cloud carries the warehouse selector.
+pub type Objective = InformationObjective<PointCloudMap<WarehouseSelector>>;
 
-    fn lattice_index(&self, p: &Vector3) -> Option<usize> {
-        let i = self.lattice.nearest(p).ok()?;
-        let q = self.lattice.point(i);
-        ((q - p).norm() <= 1e-9).then(|| self.lattice.flat(i))
-    }
-}
-
-impl LandmarkSelector for LatticeSelection {
-    fn admits(&self, position: &Vector3, index: usize, landmark: &Point3) -> bool {
-        match self.lattice_index(position) {
-            Some(k) if index < self.n_landmarks => {
-                let words = self.n_landmarks.div_ceil(64);
-                self.bits[k * words + index / 64] >> (index % 64) & 1 == 1
-            }
-            _ => self.fallback.admits(position, index, landmark),
-        }
-    }
-    fn describe(&self) -> String {
-        self.fallback.describe()
-    }
-}
-
-/// The offset of the planners' determinant metric `ln(det + 2 + 5e-13)` (the original
-/// implementation's; the log keeps the information potential's scale sane: the raw determinant
-/// of a threshold set can be 1e7 times that along a real path).
-pub const LOG_DET_OFFSET: f64 = 2.0 + 5e-13;
-
-/// The planners' determinant metric `ln(max(det, 0) + LOG_DET_OFFSET)` and its derivative with
-/// respect to `det` (0 where clamped: indefinite quadratic FIMs have `det < 0`).
-pub fn planning_log_det(det: f64) -> (f64, f64) {
-    if det > 0.0 {
-        ((det + LOG_DET_OFFSET).ln(), 1.0 / (det + LOG_DET_OFFSET))
-    } else {
-        (LOG_DET_OFFSET.ln(), 0.0)
-    }
-}
-
-enum Inner {
-    None,
-    PointCloud(Box<PointCloudMap<WarehouseSelector>>),
-    Field(Box<Field>),
-}
-
-/// A built map variant with its threshold: what a planner queries.
+/// A built map variant with its objective (the threshold included): what a planner queries.
 pub struct PlanningMap {
     /// The variant.
     pub variant: MapVariant,
-    /// `eps_FIM` of Sec. V-B for this map and metric (0 for No Info).
-    pub epsilon: f64,
     /// Bytes of the map's storage (field factors; the point cloud's landmarks and views).
     pub bytes: usize,
     /// Seconds it took to build (0 when loaded from the cache).
     pub build_seconds: f64,
-    inner: Inner,
+    /// The map, metric and `eps_FIM` of Sec. V-B (0 for No Info).
+    pub objective: Objective,
 }
 
 impl std::fmt::Debug for PlanningMap {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PlanningMap")
             .field("variant", &self.variant)
-            .field("epsilon", &self.epsilon)
+            .field("epsilon", &self.objective.epsilon)
             .field("bytes", &self.bytes)
             .finish()
     }
@@ -446,62 +389,6 @@ impl PlanningMap {
     /// The variant's label.
     pub fn label(&self) -> String {
         self.variant.label()
-    }
-
-    /// The metric value at the camera pose (`ln(det + 2 + 5e-13)` by [`planning_log_det`], or
-    /// the trace; `+inf` for No Info). Fields are queried trilinearly; a pose outside the field
-    /// is an error.
-    pub fn info(&self, camera: &Pose) -> fif_core::error::Result<f64> {
-        let Some(metric) = self.variant.metric() else {
-            return Ok(f64::INFINITY);
-        };
-        let raw = match &self.inner {
-            Inner::None => return Ok(f64::INFINITY),
-            Inner::PointCloud(pc) => metric.eval(pc.as_ref(), camera)?,
-            Inner::Field(f) => metric.eval(&f.at(QueryAt::Trilinear), camera)?,
-        };
-        Ok(if metric == Metric::Det {
-            planning_log_det(raw).0
-        } else {
-            raw
-        })
-    }
-
-    /// The metric and its analytic gradient (position; left rotation). For the point cloud the
-    /// visible set is held fixed (the gradient of eq. `vis_fim` with constant visibility). No
-    /// Info gives value `+inf` and a zero gradient.
-    pub fn info_with_gradient(&self, camera: &Pose) -> fif_core::error::Result<MetricValue> {
-        let zero = MetricValue {
-            value: f64::INFINITY,
-            d_position: Vector3::zeros(),
-            d_rotation: Vector3::zeros(),
-        };
-        let Some(metric) = self.variant.metric() else {
-            return Ok(zero);
-        };
-        let raw = match &self.inner {
-            Inner::None => return Ok(zero),
-            Inner::PointCloud(pc) => metric.eval_with_gradient(pc.as_ref(), camera)?,
-            Inner::Field(f) => metric.eval_with_gradient(&f.at(QueryAt::Trilinear), camera)?,
-        };
-        if metric != Metric::Det {
-            return Ok(raw);
-        }
-        let (value, d) = planning_log_det(raw.value);
-        Ok(MetricValue {
-            value,
-            d_position: raw.d_position * d,
-            d_rotation: raw.d_rotation * d,
-        })
-    }
-
-    /// Whether the camera pose has at least the threshold information (false on any error, e.g.
-    /// outside the field). Always true for No Info.
-    pub fn admits(&self, camera: &Pose) -> bool {
-        match self.info(camera) {
-            Ok(v) => v >= self.epsilon,
-            Err(_) => false,
-        }
     }
 }
 
@@ -532,7 +419,7 @@ fn factor_kind(metric: Metric) -> FactorKind {
 
 /// The cache key of configs and builds (FNV-1a over the parts, 16 hex digits).
 pub fn content_hash(parts: &[&[u8]]) -> String {
-    fif_colmap::content_key(parts)
+    fif_core::hash::content_key(parts)
 }
 
 /// The hash of any serialisable config (its JSON form): for `done.json` resume markers.
@@ -553,7 +440,7 @@ fn world_hash(world: &PlanningWorld) -> String {
 
 /// `eps_FIM` of `metric` for the map family of `variant` (Sec. V-B): the mean metric at the
 /// identity pose over `spec.threshold_sets` sets of `spec.threshold_m` landmarks in the FoV (for
-/// `det`, [`planning_log_det`] of the mean determinant, the scale [`PlanningMap::info`] uses).
+/// `det`, [`planning_log_det`] of the mean determinant, the scale of [`fif_plan::InformationObjective::value`]).
 pub fn threshold_for(variant: &MapVariant, spec: &MapBuildSpec) -> Result<f64, String> {
     let Some(metric) = variant.metric() else {
         return Ok(0.0);
@@ -585,11 +472,7 @@ pub fn threshold_for(variant: &MapVariant, spec: &MapBuildSpec) -> Result<f64, S
     let mean = est
         .map(|e| e.epsilon)
         .map_err(|e| format!("{label}: threshold: {e}"))?;
-    Ok(if metric == Metric::Det {
-        planning_log_det(mean).0
-    } else {
-        mean
-    })
+    Ok(fif_plan::objective::planning_scale(metric, mean))
 }
 
 /// Builds every variant for `world` (fields over the spec's lattice, with the lattice selection
@@ -631,7 +514,7 @@ pub fn build_planning_maps(
         let epsilon = threshold_for(variant, spec)?;
         let started = std::time::Instant::now();
         let (inner, bytes) = match (variant, variant_model(variant, spec)?) {
-            (MapVariant::NoInfo, _) => (Inner::None, 0),
+            (MapVariant::NoInfo, _) => (ObjectiveMap::None, 0),
             (MapVariant::PointCloud(_), _) => {
                 let pc = PointCloudMap::new(
                     world.landmarks.clone(),
@@ -641,7 +524,7 @@ pub fn build_planning_maps(
                 )
                 .map_err(|e| format!("{label}: {e}"))?;
                 (
-                    Inner::PointCloud(Box::new(pc)),
+                    ObjectiveMap::PointCloud(Box::new(pc)),
                     world.landmarks.len() * 2 * 3 * 8,
                 )
             }
@@ -703,15 +586,14 @@ pub fn build_planning_maps(
                     }
                 };
                 let bytes = field.factor_bytes();
-                (Inner::Field(Box::new(field)), bytes)
+                (ObjectiveMap::Field(Box::new(field)), bytes)
             }
         };
         maps.push(PlanningMap {
             variant: *variant,
-            epsilon,
             bytes,
             build_seconds: started.elapsed().as_secs_f64(),
-            inner,
+            objective: InformationObjective::new(inner, variant.metric(), epsilon),
         });
         progress(&format!("{label}: epsilon = {epsilon:.6e}"));
     }
@@ -742,18 +624,6 @@ mod tests {
             MapVariant::parse("Quad-trace-0.8").unwrap().slug(),
             "quad-trace-0.8"
         );
-    }
-
-    #[test]
-    fn the_log_det_metric_and_its_derivative() {
-        let (v, d) = planning_log_det(3.0);
-        assert!((v - (5.0f64 + 5e-13).ln()).abs() < 1e-15);
-        let h = 1e-6;
-        let fd = (planning_log_det(3.0 + h).0 - planning_log_det(3.0 - h).0) / (2.0 * h);
-        assert!((fd - d).abs() < 1e-9);
-        assert_eq!(planning_log_det(-1.0), (LOG_DET_OFFSET.ln(), 0.0));
-        // Monotone: thresholding the log is thresholding the determinant.
-        assert!(planning_log_det(1e6).0 > planning_log_det(1e5).0);
     }
 
     #[test]

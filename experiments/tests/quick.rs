@@ -18,11 +18,32 @@ fn exists(p: &Path) {
     assert!(p.exists(), "{} missing", p.display());
 }
 
+/// A temp folder removed on drop (also when the test fails).
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let p = std::env::temp_dir().join(format!("fif-exp-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        Self(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn config(name: &str) -> String {
+    format!("{}/config/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
 #[test]
 fn quick_experiments_write_results_figures_and_the_page() {
-    let root = std::env::temp_dir().join(format!("fif-exp-quick-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
-    let (res, fig) = (root.join("results"), root.join("figures"));
+    let root = TempDir::new("quick");
+    let (res, fig) = (root.0.join("results"), root.0.join("figures"));
     let bins: [(&str, &str); 5] = [
         (env!("CARGO_BIN_EXE_accuracy"), "accuracy"),
         (env!("CARGO_BIN_EXE_timing"), "timing"),
@@ -36,10 +57,10 @@ fn quick_experiments_write_results_figures_and_the_page() {
             bin,
             &[
                 "--quick",
+                "--config",
+                &config(name),
                 "--out",
-                out.to_str().unwrap(),
-                "--figures",
-                fig.to_str().unwrap(),
+                root.0.to_str().unwrap(),
             ],
         );
         exists(&out.join("summary.csv"));
@@ -74,38 +95,59 @@ fn quick_experiments_write_results_figures_and_the_page() {
             .unwrap();
     assert_eq!(run_json["quick"], true);
     assert!(run_json["config"]["maps"].is_array());
-    std::fs::remove_dir_all(&root).unwrap();
+    assert_eq!(run_json["cases"], 3, "the quick overlay's three maps");
 }
 
 #[test]
 fn a_bad_config_is_one_clear_error() {
-    let dir = std::env::temp_dir().join(format!("fif-exp-badcfg-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let cfg = dir.join("bad.toml");
-    std::fs::write(&cfg, "poses = \"many\"\n").unwrap();
+    let dir = TempDir::new("badcfg");
+    let cfg = dir.0.join("bad.toml");
+    std::fs::write(
+        &cfg,
+        "landmarks = 10\nlandmark_seed = 0\nposes = \"many\"\npose_seed = 1\nmaps = []\n",
+    )
+    .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_accuracy"))
         .args([
             "--config",
             cfg.to_str().unwrap(),
             "--out",
-            dir.to_str().unwrap(),
+            dir.0.to_str().unwrap(),
         ])
         .output()
         .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.toml") && err.contains("poses"), "{err}");
-    let cfg2 = dir.join("bad2.toml");
-    std::fs::write(&cfg2, "maps = [\"G-X-70\"]\n").unwrap();
+    let cfg2 = dir.0.join("bad2.toml");
+    std::fs::write(
+        &cfg2,
+        "landmarks = 10\nlandmark_seed = 0\nposes = 2\npose_seed = 1\nmaps = [\"G-X-70\"]\n",
+    )
+    .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_accuracy"))
         .args([
             "--config",
             cfg2.to_str().unwrap(),
             "--out",
-            dir.to_str().unwrap(),
+            dir.0.to_str().unwrap(),
         ])
         .output()
         .unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("G-X-70"));
-    std::fs::remove_dir_all(&dir).unwrap();
+    // A config that leaves out a parameter is refused (the TOML is the single source).
+    let cfg3 = dir.0.join("short.toml");
+    std::fs::write(&cfg3, "landmarks = 10\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_accuracy"))
+        .args([
+            "--config",
+            cfg3.to_str().unwrap(),
+            "--out",
+            dir.0.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        !out.status.success() && String::from_utf8_lossy(&out.stderr).contains("missing field")
+    );
 }

@@ -204,36 +204,27 @@ pub fn render(
     })
 }
 
-/// Write `path` atomically: encode to a temporary file in the same folder, then rename.
+/// Encodes with `f` into memory, then writes `path` through the workspace's one atomic writer
+/// ([`fif_core::io::write_atomic`]: temp file, fsync, rename), so an interrupted run never leaves
+/// a half-written image.
 fn write_atomic(
     path: &Path,
-    f: impl FnOnce(&Path) -> Result<(), RenderError>,
+    f: impl FnOnce(&mut std::io::Cursor<Vec<u8>>) -> Result<(), RenderError>,
 ) -> Result<(), RenderError> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| RenderError::InvalidPath(path.display().to_string()))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    match f(&tmp) {
-        Ok(()) => {
-            std::fs::rename(&tmp, path)?;
-            Ok(())
-        }
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
+    if path.file_name().is_none() {
+        return Err(RenderError::InvalidPath(path.display().to_string()));
     }
+    let mut buf = std::io::Cursor::new(Vec::new());
+    f(&mut buf)?;
+    fif_core::io::write_atomic(path, buf.get_ref())
+        .map_err(|e| RenderError::Io(std::io::Error::other(e.to_string())))
 }
 
 /// Write the RGB image as an 8-bit RGB PNG (atomically).
 pub fn write_png(path: impl AsRef<Path>, img: &Image) -> Result<(), RenderError> {
-    write_atomic(path.as_ref(), |tmp| {
-        image::save_buffer_with_format(
-            tmp,
+    write_atomic(path.as_ref(), |out| {
+        image::write_buffer_with_format(
+            out,
             &img.rgb,
             img.width,
             img.height,
@@ -265,8 +256,8 @@ pub fn write_depth_png(
         image::ImageBuffer::from_fn(img.width, img.height, |u, v| {
             image::Luma([depth_to_mm(img.depth_at(u, v), max_depth)])
         });
-    write_atomic(path.as_ref(), |tmp| {
-        buf.save_with_format(tmp, image::ImageFormat::Png)?;
+    write_atomic(path.as_ref(), |out| {
+        buf.write_to(out, image::ImageFormat::Png)?;
         Ok(())
     })
 }

@@ -23,6 +23,10 @@ pub enum Values {
     F64(Vec<f64>),
     /// Counts.
     U64(Vec<u64>),
+    /// Signed integers.
+    I64(Vec<i64>),
+    /// Flags.
+    Bool(Vec<bool>),
 }
 
 impl Table {
@@ -34,6 +38,8 @@ impl Table {
                 Values::Str(s) => Column::new(name.into(), s),
                 Values::F64(x) => Column::new(name.into(), x),
                 Values::U64(x) => Column::new(name.into(), x),
+                Values::I64(x) => Column::new(name.into(), x),
+                Values::Bool(x) => Column::new(name.into(), x),
             })
             .collect();
         let df = DataFrame::new_infer_height(cols).map_err(|e| ReportError::Table {

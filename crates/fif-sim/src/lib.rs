@@ -8,12 +8,14 @@
 //! - [`layouts`]: walls, a square pillar, a cluster (the field visualisations).
 //! - [`poses`]: uniform positions with uniform random rotations; optical-axis grids; straight
 //!   and pure-rotation trajectories.
+//! - [`paper_setting`]: the paper's simulation setting (landmarks, lattice, query poses).
 //! - [`threshold`]: the random "just localizable" landmark sets of Sec. V-B.
 //! - [`files`]: the landmark and pose CSV files of the `fif` CLI.
 
 pub mod files;
 pub mod landmarks;
 pub mod layouts;
+pub mod paper_setting;
 pub mod poses;
 pub mod threshold;
 
@@ -23,6 +25,7 @@ pub use landmarks::{
     paper_landmarks, uniform_box,
 };
 pub use layouts::{LAYOUT_NAMES, named_layout};
+pub use paper_setting::{PaperSetting, paper_box_landmarks, paper_lattice, paper_pose_box};
 pub use poses::{
     lat_lon_axes, pure_rotation, random_poses, rotation_for_axis, sphere_axes, straight_line,
     uniform_rotation,

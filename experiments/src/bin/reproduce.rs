@@ -77,11 +77,15 @@ fn stages(quick: bool) -> Vec<Stage> {
         "smoothness",
         "visibility_models",
     ] {
+        // Harness experiments: with --quick they lay `<exp>.quick.toml` over the config and
+        // write under out/quick/.
         s.push(Stage {
             name: exp,
             binary: exp,
             args: q(config_arg(exp)),
-            inputs: vec![],
+            inputs: vec![PathBuf::from(format!(
+                "experiments/config/{exp}.quick.toml"
+            ))],
             always: false,
         });
     }
@@ -119,7 +123,12 @@ fn stages(quick: bool) -> Vec<Stage> {
     s.push(Stage {
         name: "results_page",
         binary: "results_page",
-        args: vec![],
+        // A quick run's page goes with its results (out/quick/results/README.md).
+        args: if quick {
+            vec!["--results".into(), "out/quick/results".into()]
+        } else {
+            vec![]
+        },
         inputs: vec![],
         always: true,
     });

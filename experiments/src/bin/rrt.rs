@@ -16,18 +16,19 @@
 //! (Table `tb:plan_sim_spec`).
 
 use std::path::Path;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use clap::Parser;
+use fif_core::PointCloudMap;
 use fif_experiments::planning::{
-    LandmarkSet, MapBuildSpec, MapVariant, PlanningMap, PlanningWorld, build_planning_maps,
-    config_hash,
+    LandmarkSet, MapBuildSpec, MapVariant, PlanningMap, PlanningWorld, WarehouseSelector,
+    build_planning_maps, config_hash,
 };
 use fif_experiments::{CommonArgs, load_config, run, write_summary};
 use fif_plan::CameraMount;
 use fif_plan::esdf::Esdf;
-use fif_plan::rrt_star::{RrtStarConfig, RrtStarResult, State, StateValidity, plan};
+use fif_plan::rrt_star::{RrtStarConfig, RrtStarResult, State, plan};
+use fif_plan::{InformationValidity, path_clearance};
 use fif_report::table::Values;
 use fif_report::top_view::{Heading, TopView, top_view};
 use fif_report::{RunInfo, Series, Table, line_chart};
@@ -134,60 +135,8 @@ impl Default for Config {
     }
 }
 
-/// The state validity of the experiment: ESDF clearance, then the information threshold at the
-/// camera pose; times every information query.
-struct Validity<'a> {
-    esdf: &'a Esdf,
-    radius: f64,
-    map: &'a PlanningMap,
-    mount: CameraMount,
-    info_ns: AtomicU64,
-    info_n: AtomicU64,
-}
-
-impl StateValidity for Validity<'_> {
-    fn is_valid(&self, position: &Vector3<f64>, yaw: f64) -> bool {
-        match self.esdf.distance(position) {
-            Some(d) if d > self.radius => {}
-            _ => return false,
-        }
-        let camera = self.mount.camera_pose_level(position, yaw);
-        let t = Instant::now();
-        let ok = self.map.admits(&camera);
-        self.info_ns
-            .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
-        self.info_n.fetch_add(1, Ordering::Relaxed);
-        ok
-    }
-}
-
-/// The configured state if valid, else the same position with the valid yaw (10 deg steps) of
-/// largest information: a start or goal may face any direction, and the configured heading may
-/// look at a feature-poor wall for one map and not another. Unchanged when no yaw is valid.
-fn localizable_yaw(validity: &Validity<'_>, state: State) -> State {
-    if validity.is_valid(&state.position, state.yaw) {
-        return state;
-    }
-    let mut best: Option<(f64, f64)> = None;
-    for k in 0..36 {
-        let yaw = state.yaw + (k as f64 * 10.0).to_radians();
-        if !validity.is_valid(&state.position, yaw) {
-            continue;
-        }
-        let camera = validity.mount.camera_pose_level(&state.position, yaw);
-        let v = validity.map.info(&camera).unwrap_or(f64::NEG_INFINITY);
-        if best.is_none_or(|(b, _)| v > b) {
-            best = Some((v, yaw));
-        }
-    }
-    match best {
-        Some((_, yaw)) => State {
-            position: state.position,
-            yaw: yaw.rem_euclid(std::f64::consts::TAU),
-        },
-        None => state,
-    }
-}
+/// The state validity of the experiment (fif-plan's clearance-then-information validity).
+type Validity<'a> = InformationValidity<'a, PointCloudMap<WarehouseSelector>>;
 
 /// One summary row (also stored in `done.json`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -263,15 +212,6 @@ fn slug(s: &str) -> String {
     s.to_lowercase().replace([' ', '/'], "-")
 }
 
-fn info_ratio(map: &PlanningMap, mount: &CameraMount, s: &State) -> f64 {
-    if map.epsilon <= 0.0 {
-        return f64::INFINITY;
-    }
-    map.info(&mount.camera_pose_level(&s.position, s.yaw))
-        .map(|v| v / map.epsilon)
-        .unwrap_or(f64::NAN)
-}
-
 /// Writes the run's files and returns its row.
 #[allow(clippy::too_many_arguments)]
 fn write_run(
@@ -287,7 +227,7 @@ fn write_run(
     let path = result.path.clone().unwrap_or_default();
     let poses: Vec<fif_core::Pose> = path
         .iter()
-        .map(|s| validity.mount.camera_pose_level(&s.position, s.yaw))
+        .map(|s| validity.mount().camera_pose_level(&s.position, s.yaw))
         .collect();
     fif_sim::files::write_poses(&dir.join("path_poses.csv"), &poses).map_err(|e| e.to_string())?;
     let col = |f: &dyn Fn(&State) -> f64| path.iter().map(f).collect::<Vec<f64>>();
@@ -370,21 +310,13 @@ fn write_run(
     .map_err(fe)?
     .write(dir, "tree")
     .map_err(fe)?;
-    let n_info = validity.info_n.load(Ordering::Relaxed);
-    let info_us = validity.info_ns.load(Ordering::Relaxed) as f64 / 1e3 / n_info.max(1) as f64;
+    let (n_info, info_us) = validity.info_queries();
     let length: f64 = path
         .windows(2)
         .map(|w| (w[1].position - w[0].position).norm())
         .sum();
     // Exact clearance of the final path (analytic signed distance, every 5 cm).
-    let mut min_clear = f64::INFINITY;
-    for w in path.windows(2) {
-        let n = (((w[1].position - w[0].position).norm() / 0.05).ceil() as usize).max(1);
-        for i in 0..=n {
-            let p = w[0].interpolate(&w[1], i as f64 / n as f64).position;
-            min_clear = min_clear.min(world.scene.signed_distance(&p));
-        }
-    }
+    let min_clear = path_clearance(&path, 0.05, |p| world.scene.signed_distance(p));
     let (start, goal) = sg.states();
     let last = h.last();
     Ok(Row {
@@ -401,10 +333,10 @@ fn write_run(
         edges: result.tree.edge_count() as u64,
         edges_checked: last.map_or(0, |r| r.edges_checked),
         info_queries: n_info,
-        info_query_us: if n_info > 0 { info_us } else { f64::NAN },
-        epsilon: map.epsilon,
-        start_info_ratio: info_ratio(map, &validity.mount, &start),
-        goal_info_ratio: info_ratio(map, &validity.mount, &goal),
+        info_query_us: info_us,
+        epsilon: map.objective.epsilon,
+        start_info_ratio: validity.info_ratio(&start),
+        goal_info_ratio: validity.info_ratio(&goal),
         min_clearance_m: if path.is_empty() { f64::NAN } else { min_clear },
         note: String::new(),
     })
@@ -561,17 +493,10 @@ fn main() -> std::process::ExitCode {
                         pb.inc(1);
                         continue;
                     }
-                    let validity = Validity {
-                        esdf: &esdf,
-                        radius: cfg.robot_radius,
-                        map,
-                        mount,
-                        info_ns: AtomicU64::new(0),
-                        info_n: AtomicU64::new(0),
-                    };
+                    let validity = Validity::new(&esdf, cfg.robot_radius, &map.objective, mount);
                     let (start, goal) = (
-                        localizable_yaw(&validity, start),
-                        localizable_yaw(&validity, goal),
+                        validity.localizable_yaw(start),
+                        validity.localizable_yaw(goal),
                     );
                     let row = match plan(&cfg.rrt, &validity, start, goal) {
                         Ok(result) => {

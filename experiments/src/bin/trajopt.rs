@@ -195,9 +195,10 @@ fn write_body(
     let ratio: Vec<f64> = samples
         .iter()
         .map(|s| {
-            if map.epsilon > 0.0 {
-                map.info(&s.camera)
-                    .map(|v| v / map.epsilon)
+            if map.objective.epsilon > 0.0 {
+                map.objective
+                    .value(&s.camera)
+                    .map(|v| v / map.objective.epsilon)
                     .unwrap_or(f64::NAN)
             } else {
                 f64::NAN
@@ -223,7 +224,7 @@ fn write_body(
     .write(dir, stem)
     .map_err(fe)?;
     let n = ratio.iter().filter(|r| **r >= 1.0).count();
-    Ok((map.epsilon > 0.0).then(|| n as f64 / samples.len().max(1) as f64))
+    Ok((map.objective.epsilon > 0.0).then(|| n as f64 / samples.len().max(1) as f64))
 }
 
 /// Runs one optimisation and writes its files.
@@ -240,10 +241,10 @@ fn run_one(
     if matches!(map.variant, MapVariant::PointCloud(_)) {
         params.lbfgs.max_time_s = cfg.point_cloud_time_limit_s;
     }
-    let metric = |p: &fif_core::Pose| map.info_with_gradient(p);
+    let metric = |p: &fif_core::Pose| map.objective.value_with_gradient(p);
     let info = match map.variant {
         MapVariant::NoInfo => None,
-        _ => Some(InfoTerm::new(map.epsilon, &metric).map_err(|e| e.to_string())?),
+        _ => Some(InfoTerm::new(map.objective.epsilon, &metric).map_err(|e| e.to_string())?),
     };
     let problem = sg.problem();
     let r: TrajOptResult = optimize_trajectory(&problem, &params, mount, &world.scene, info)
@@ -308,7 +309,7 @@ fn run_one(
         yaw_dynamics: c.yaw_dynamics,
         collision: c.collision,
         information: c.information,
-        epsilon: map.epsilon,
+        epsilon: map.objective.epsilon,
         length_m: r.trajectory.length(1000),
         min_clearance_m: r.trajectory.min_clearance(&world.scene, 0.02),
         above_threshold: above,

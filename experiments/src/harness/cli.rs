@@ -1,0 +1,46 @@
+//! The command line every experiment binary takes.
+
+use std::path::PathBuf;
+
+use super::shard::Shard;
+
+/// Arguments of an experiment binary (the same for every experiment).
+#[derive(clap::Parser, Debug, Clone)]
+pub struct Args {
+    /// TOML config (default: `experiments/config/<experiment>.toml`).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// The CI-sized run: lays `<config stem>.quick.toml` over the config and writes under
+    /// `out/quick/` unless `--out` is given.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output root: results go to `ROOT/results/<experiment>/`, figures to `ROOT/figures/`,
+    /// resume markers to `ROOT/state/<experiment>/` (default: the repository's `results/`,
+    /// `figures/` and `out/state/`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run only these cases (comma separated case ids); tables and figures are not written.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// Run only shard `i` of `n` of the cases (tables and figures come from a run without it,
+    /// which picks up every shard's stored rows).
+    #[arg(long)]
+    pub shard: Option<Shard>,
+}
+
+impl Args {
+    /// The config file of `experiment`: `--config`, else `experiments/config/<experiment>.toml`
+    /// under the current folder, else the one of the source tree this binary was built from.
+    pub fn config_path(&self, experiment: &str) -> PathBuf {
+        if let Some(c) = &self.config {
+            return c.clone();
+        }
+        let here = PathBuf::from(format!("experiments/config/{experiment}.toml"));
+        if here.exists() {
+            return here;
+        }
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("config")
+            .join(format!("{experiment}.toml"))
+    }
+}

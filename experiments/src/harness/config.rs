@@ -1,0 +1,114 @@
+//! Configs: one TOML file is the single source of an experiment's parameters (the config types
+//! have no Rust defaults), and `--quick` lays `<stem>.quick.toml`, the file next to it, over it.
+
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+
+use super::{HarnessError, Result};
+
+/// A loaded config: the typed value and the merged TOML it came from (hashed into the resume
+/// markers and recorded in `run.json`).
+#[derive(Debug, Clone)]
+pub struct Loaded<C> {
+    /// The typed config.
+    pub config: C,
+    /// The merged TOML text (base, then the quick overlay when asked for).
+    pub toml: String,
+    /// The overlay file that was applied, if any.
+    pub overlay: Option<PathBuf>,
+}
+
+/// The quick overlay next to `config`: `accuracy.toml` -> `accuracy.quick.toml`.
+pub fn overlay_path(config: &Path) -> PathBuf {
+    config.with_extension("quick.toml")
+}
+
+fn read_table(path: &Path) -> Result<toml::Table> {
+    let err = |why: String| HarnessError::Config {
+        path: path.display().to_string(),
+        why,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    text.parse::<toml::Table>().map_err(|e| err(e.to_string()))
+}
+
+/// Lays `overlay` over `base`: tables merge key by key, every other value replaces the base's.
+/// A key the base does not have is an error (a typo in the overlay would otherwise be ignored).
+pub fn merge(
+    base: &mut toml::Table,
+    overlay: toml::Table,
+    at: &str,
+) -> std::result::Result<(), String> {
+    for (key, value) in overlay {
+        let name = if at.is_empty() {
+            key.clone()
+        } else {
+            format!("{at}.{key}")
+        };
+        match (base.get_mut(&key), value) {
+            (None, _) => return Err(format!("overlay key `{name}` is not in the base config")),
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o, &name)?,
+            (Some(slot), v) => *slot = v,
+        }
+    }
+    Ok(())
+}
+
+/// Reads `path` (and, when `quick`, its overlay, which must exist) into `C`.
+pub fn load<C: DeserializeOwned>(path: &Path, quick: bool) -> Result<Loaded<C>> {
+    let mut table = read_table(path)?;
+    let overlay = if quick {
+        let o = overlay_path(path);
+        let over = read_table(&o)?;
+        merge(&mut table, over, "").map_err(|why| HarnessError::Config {
+            path: o.display().to_string(),
+            why,
+        })?;
+        Some(o)
+    } else {
+        None
+    };
+    let toml = toml::to_string(&table).map_err(|e| HarnessError::Config {
+        path: path.display().to_string(),
+        why: e.to_string(),
+    })?;
+    let config = toml::from_str(&toml).map_err(|e| HarnessError::Config {
+        path: overlay.as_deref().unwrap_or(path).display().to_string(),
+        why: e.to_string(),
+    })?;
+    Ok(Loaded {
+        config,
+        toml,
+        overlay,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_overlay_replaces_values_merges_tables_and_refuses_new_keys() {
+        let mut base: toml::Table = "poses = 200\nmaps = ['a', 'b']\n[grid]\nn = 3\nstep = 0.5\n"
+            .parse()
+            .unwrap();
+        let over: toml::Table = "poses = 50\n[grid]\nn = 1\n".parse().unwrap();
+        merge(&mut base, over, "").unwrap();
+        assert_eq!(base["poses"].as_integer(), Some(50));
+        assert_eq!(base["grid"]["n"].as_integer(), Some(1));
+        assert_eq!(base["grid"]["step"].as_float(), Some(0.5));
+        assert_eq!(base["maps"].as_array().map(|a| a.len()), Some(2));
+        let typo: toml::Table = "[grid]\nnn = 1\n".parse().unwrap();
+        let e = merge(&mut base, typo, "").unwrap_err();
+        assert!(e.contains("grid.nn"), "{e}");
+    }
+
+    #[test]
+    fn the_overlay_sits_next_to_the_config() {
+        assert_eq!(
+            overlay_path(Path::new("experiments/config/accuracy.toml")),
+            Path::new("experiments/config/accuracy.quick.toml")
+        );
+    }
+}

@@ -1,0 +1,256 @@
+//! The runner: config -> cases -> (resume or run) -> rows -> tables, figures, provenance.
+
+use std::time::Instant;
+
+use clap::Parser;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::cli::Args;
+use super::error::io_error;
+use super::shard::Shard;
+use super::{Ctx, Experiment, HarnessError, Result, config, resume};
+use crate::layout::Layout;
+
+/// The whole binary of an experiment: parses the command line, runs, prints one error line and
+/// exits 2 on failure.
+pub fn main<E: Experiment>() -> std::process::ExitCode {
+    match run::<E>(&Args::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}: {e}", E::NAME);
+            std::process::ExitCode::from(2)
+        }
+    }
+}
+
+/// Runs `E` with `args`.
+pub fn run<E: Experiment>(args: &Args) -> Result<()> {
+    let started = Instant::now();
+    let config_path = args.config_path(E::NAME);
+    let loaded = config::load::<E::Config>(&config_path, args.quick)?;
+    let layout = match (&args.out, args.quick) {
+        (Some(root), _) => Layout::under(root),
+        (None, true) => Layout::quick(),
+        (None, false) => Layout::repository(),
+    };
+    let ctx = Ctx::<E>::new(&loaded.config, &layout, args.quick);
+    let cases = E::cases(&loaded.config)?;
+    let ids: Vec<String> = cases.iter().map(E::case_id).collect();
+    for o in &args.only {
+        if !ids.contains(o) {
+            return Err(HarnessError::Usage(format!(
+                "--only: no case '{o}' (cases: {})",
+                ids.join(", ")
+            )));
+        }
+    }
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let chosen: Vec<usize> = (0..cases.len())
+        .filter(|&k| shard.takes(k) && (args.only.is_empty() || args.only.contains(&ids[k])))
+        .collect();
+    let state = layout.state(E::NAME);
+    let bar = crate::progress(chosen.len(), E::NAME);
+    let one = |k: usize| -> Result<(Vec<E::Row>, f64, bool)> {
+        let key = resume::case_key(&loaded.toml, &cases[k])?;
+        let out = match resume::load::<E::Row>(&state, &ids[k], &key) {
+            Some(stored) => (stored.rows, stored.seconds, true),
+            None => {
+                let t = Instant::now();
+                let rows = E::run(&cases[k], &ctx).map_err(|e| HarnessError::Case {
+                    case: ids[k].clone(),
+                    why: e.to_string(),
+                })?;
+                let seconds = t.elapsed().as_secs_f64();
+                resume::store(&state, &ids[k], &key, seconds, &rows)?;
+                (rows, seconds, false)
+            }
+        };
+        bar.inc(1);
+        Ok(out)
+    };
+    let results: Vec<(Vec<E::Row>, f64, bool)> = if E::PARALLEL {
+        chosen.par_iter().map(|&k| one(k)).collect::<Result<_>>()?
+    } else {
+        chosen.iter().map(|&k| one(k)).collect::<Result<_>>()?
+    };
+    bar.finish_and_clear();
+    let resumed = results.iter().filter(|r| r.2).count();
+    let compute_s: f64 = results.iter().map(|r| r.1).sum();
+    if !shard.is_all() || !args.only.is_empty() {
+        println!(
+            "{}: {} of {} cases done ({resumed} from markers in {}); run without --shard/--only for the tables",
+            E::NAME,
+            chosen.len(),
+            cases.len(),
+            state.display()
+        );
+        return Ok(());
+    }
+    let rows: Vec<E::Row> = results.into_iter().flat_map(|r| r.0).collect();
+    write_outputs::<E>(&rows, &ctx)?;
+    let info = Provenance {
+        config_file: config_path.display().to_string(),
+        overlay: loaded.overlay.map(|p| p.display().to_string()),
+        cases: cases.len(),
+        resumed,
+        compute_s,
+    };
+    info.write(E::NAME, &loaded.config, args.quick, &layout, started)
+}
+
+fn write_outputs<E: Experiment>(rows: &[E::Row], ctx: &Ctx<'_, E>) -> Result<()> {
+    let dir = ctx.results();
+    for mut t in E::tables(rows, ctx)? {
+        t.table.write(&dir, t.stem)?;
+        if let Some((file, digits)) = t.markdown {
+            let md = t.table.to_markdown(digits);
+            let path = dir.join(format!("{file}.md"));
+            fif_core::io::write_atomic(&path, md.as_bytes()).map_err(|e| io_error(&path, e))?;
+            println!("{md}");
+        }
+    }
+    for (file, text) in E::documents(rows, ctx)? {
+        let path = dir.join(file);
+        fif_core::io::write_atomic(&path, text.as_bytes()).map_err(|e| io_error(&path, e))?;
+        println!("{text}");
+    }
+    std::fs::create_dir_all(ctx.figures()).map_err(|e| io_error(ctx.figures(), e))?;
+    E::figures(rows, ctx)
+}
+
+/// What `run.json` records besides fif-report's [`fif_report::RunInfo`] fields.
+struct Provenance {
+    config_file: String,
+    overlay: Option<String>,
+    cases: usize,
+    resumed: usize,
+    compute_s: f64,
+}
+
+impl Provenance {
+    fn write<C: Serialize>(
+        self,
+        name: &str,
+        config: &C,
+        quick: bool,
+        layout: &Layout,
+        started: Instant,
+    ) -> Result<()> {
+        let mut info = fif_report::RunInfo::start(name, config, 0, quick);
+        info.duration_s = started.elapsed().as_secs_f64();
+        let mut v = serde_json::to_value(&info).map_err(|e| HarnessError::Table(e.to_string()))?;
+        if let Some(o) = v.as_object_mut() {
+            o.remove("seed");
+            o.insert("config_file".into(), self.config_file.into());
+            o.insert("quick_overlay".into(), self.overlay.into());
+            o.insert("cases".into(), self.cases.into());
+            o.insert("cases_resumed".into(), self.resumed.into());
+            o.insert("compute_s".into(), self.compute_s.into());
+        }
+        let path = layout.results(name).join("run.json");
+        let text =
+            serde_json::to_string_pretty(&v).map_err(|e| HarnessError::Table(e.to_string()))?;
+        fif_core::io::write_atomic(&path, text.as_bytes()).map_err(|e| io_error(&path, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::harness::TableOut;
+    use crate::testdir::TestDir;
+    use serde::Deserialize;
+
+    struct Toy;
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct ToyConfig {
+        cases: u64,
+        scale: f64,
+    }
+
+    #[derive(Clone, Serialize, Deserialize)]
+    struct ToyRow {
+        case: u64,
+        value: f64,
+    }
+
+    impl Experiment for Toy {
+        const NAME: &'static str = "toy";
+        type Config = ToyConfig;
+        type Case = u64;
+        type Row = ToyRow;
+        type Setup = ();
+        fn cases(c: &ToyConfig) -> Result<Vec<u64>> {
+            Ok((0..c.cases).collect())
+        }
+        fn case_id(c: &u64) -> String {
+            format!("c{c}")
+        }
+        fn setup(_: &ToyConfig) -> Result<()> {
+            Ok(())
+        }
+        fn run(c: &u64, ctx: &Ctx<'_, Self>) -> Result<Vec<ToyRow>> {
+            let value = if *c == 1 {
+                f64::NAN
+            } else {
+                *c as f64 * ctx.config.scale
+            };
+            Ok(vec![ToyRow { case: *c, value }])
+        }
+        fn tables(rows: &[ToyRow], _: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
+            Ok(vec![TableOut::of("summary", rows)?])
+        }
+    }
+
+    fn run_toy(dir: &TestDir, config: &str, shard: Option<Shard>) -> serde_json::Value {
+        let path = dir.path().join("toy.toml");
+        std::fs::write(&path, config).unwrap();
+        let args = Args {
+            config: Some(path),
+            quick: false,
+            out: Some(dir.path().join("out")),
+            only: vec![],
+            shard,
+        };
+        run::<Toy>(&args).unwrap();
+        let info = dir.path().join("out/results/toy/run.json");
+        serde_json::from_str(&std::fs::read_to_string(info).unwrap_or_default())
+            .unwrap_or(serde_json::Value::Null)
+    }
+
+    #[test]
+    fn the_resume_marker_skips_unchanged_cases_and_reruns_changed_ones() {
+        let dir = TestDir::new("runner-resume");
+        let first = run_toy(&dir, "cases = 2\nscale = 1.0\n", None);
+        assert_eq!(
+            (first["cases"].as_u64(), first["cases_resumed"].as_u64()),
+            (Some(2), Some(0))
+        );
+        // The key hashes the whole config: any change reruns every case.
+        let more = run_toy(&dir, "cases = 3\nscale = 1.0\n", None);
+        assert_eq!(more["cases_resumed"].as_u64(), Some(0));
+        // Unchanged: every case (case 1's row is a NaN) comes from its marker.
+        let again = run_toy(&dir, "cases = 3\nscale = 1.0\n", None);
+        assert_eq!(again["cases_resumed"].as_u64(), Some(3));
+        let changed = run_toy(&dir, "cases = 3\nscale = 2.0\n", None);
+        assert_eq!(changed["cases_resumed"].as_u64(), Some(0));
+        let csv = std::fs::read_to_string(dir.path().join("out/results/toy/summary.csv")).unwrap();
+        assert_eq!(csv.lines().next(), Some("case,value"));
+        assert!(csv.contains("2,4.0"), "{csv}");
+    }
+
+    #[test]
+    fn shards_store_rows_and_the_whole_run_picks_them_up() {
+        let dir = TestDir::new("runner-shards");
+        let cfg = "cases = 5\nscale = 1.0\n";
+        for index in 1..=2 {
+            run_toy(&dir, cfg, Some(Shard { index, count: 2 }));
+        }
+        assert!(!dir.path().join("out/results/toy/summary.csv").exists());
+        let whole = run_toy(&dir, cfg, None);
+        assert_eq!(whole["cases_resumed"].as_u64(), Some(5));
+    }
+}

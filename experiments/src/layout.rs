@@ -1,0 +1,206 @@
+//! Where results live: the only code that maps an experiment's outputs and a planning run's
+//! [`RunKey`] to folders and file names, and a run folder back to its key.
+//!
+//! Under an output root (the repository by default, `out/quick/` for quick runs):
+//! ```text
+//! results/<experiment>/            summary.{csv,parquet}, raw.*, run.json, table.md
+//! results/warehouse/<set>.csv      the landmark sets of map_warehouse (r2-a20, r1-a30)
+//! results/planning/<experiment>/[<condition>/]<config>/<landmarks>/<map>/[seed-<n>/]
+//!                                  one planning run (path/trajectory, tree, done.json, ...)
+//! figures/                         PNG + SVG
+//! state/<experiment>/              resume markers (out/state/ for the repository root)
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use crate::planning::MapVariant;
+
+/// The output root's folders.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Layout {
+    results: PathBuf,
+    figures: PathBuf,
+    state: PathBuf,
+}
+
+/// The condition a run key without a condition folder belongs to (today's warehouse).
+pub const DEFAULT_CONDITION: &str = "dense";
+
+/// One planning run: which experiment, scene condition, start/goal config, landmark set, map
+/// variant and seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunKey {
+    /// `rrt` or `trajopt`.
+    pub experiment: String,
+    /// The scene condition (`dense`, the default, has no folder of its own).
+    pub condition: String,
+    /// The start/goal configuration (`top`, `middle`, `bottom`, ...).
+    pub config: String,
+    /// The landmark set (`r2-a20`, `r1-a30`).
+    pub landmarks: String,
+    /// The map variant.
+    pub map: MapVariant,
+    /// The seed of a repeated run (None: the single run of a deterministic or unseeded planner).
+    pub seed: Option<u64>,
+}
+
+impl Layout {
+    /// The repository's `results/` and `figures/` (state in `out/state/`, which git ignores).
+    pub fn repository() -> Self {
+        Self {
+            results: "results".into(),
+            figures: "figures".into(),
+            state: PathBuf::from("out").join("state"),
+        }
+    }
+
+    /// Everything under `root`.
+    pub fn under(root: &Path) -> Self {
+        Self {
+            results: root.join("results"),
+            figures: root.join("figures"),
+            state: root.join("state"),
+        }
+    }
+
+    /// The root of quick (CI) runs: `out/quick/`.
+    pub fn quick() -> Self {
+        Self::under(&PathBuf::from("out").join("quick"))
+    }
+
+    /// The results folder of all experiments.
+    pub fn results_root(&self) -> &Path {
+        &self.results
+    }
+
+    /// The results folder of `experiment`.
+    pub fn results(&self, experiment: &str) -> PathBuf {
+        self.results.join(experiment)
+    }
+
+    /// The figures folder.
+    pub fn figures(&self) -> &Path {
+        &self.figures
+    }
+
+    /// A figure's path without extension (the writers add `.png` and `.svg`).
+    pub fn figure(&self, stem: &str) -> PathBuf {
+        self.figures.join(stem)
+    }
+
+    /// The resume markers of `experiment`.
+    pub fn state(&self, experiment: &str) -> PathBuf {
+        self.state.join(experiment)
+    }
+
+    /// The landmark set `name` exported by `map_warehouse`.
+    pub fn landmark_set(&self, name: &str) -> PathBuf {
+        self.results.join("warehouse").join(format!("{name}.csv"))
+    }
+
+    /// The folder of all runs of a planning experiment.
+    pub fn planning(&self, experiment: &str) -> PathBuf {
+        self.results.join("planning").join(experiment)
+    }
+
+    /// The folder of one planning run.
+    pub fn run_dir(&self, key: &RunKey) -> PathBuf {
+        let mut p = self.planning(&key.experiment);
+        if key.condition != DEFAULT_CONDITION {
+            p.push(&key.condition);
+        }
+        p.push(&key.config);
+        p.push(&key.landmarks);
+        p.push(key.map.slug());
+        if let Some(s) = key.seed {
+            p.push(format!("seed-{s}"));
+        }
+        p
+    }
+
+    /// The key of a run folder made by [`Layout::run_dir`].
+    pub fn parse_run_dir(&self, dir: &Path) -> Result<RunKey, String> {
+        let bad = |why: &str| format!("{}: not a planning run folder ({why})", dir.display());
+        let rel = dir
+            .strip_prefix(self.results.join("planning"))
+            .map_err(|_| bad("outside results/planning"))?;
+        let mut parts: Vec<String> = rel
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        let seed = match parts.last().and_then(|l| l.strip_prefix("seed-")) {
+            Some(n) => {
+                let s = n.parse().map_err(|_| bad("seed folder is not seed-<n>"))?;
+                parts.pop();
+                Some(s)
+            }
+            None => None,
+        };
+        let (experiment, condition, rest) = match parts.as_slice() {
+            [e, c, rest @ ..] if rest.len() == 3 => (e.clone(), c.clone(), rest),
+            [e, rest @ ..] if rest.len() == 3 => (e.clone(), DEFAULT_CONDITION.into(), rest),
+            _ => {
+                return Err(bad(
+                    "expected <experiment>/[<condition>/]<config>/<landmarks>/<map>",
+                ));
+            }
+        };
+        Ok(RunKey {
+            experiment,
+            condition,
+            config: rest[0].clone(),
+            landmarks: rest[1].clone(),
+            map: MapVariant::from_slug(&rest[2])?,
+            seed,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn run_keys_round_trip_through_their_folders() {
+        let l = Layout::quick();
+        for label in MapVariant::PAPER {
+            for (condition, seed) in [("dense", None), ("paper", Some(3)), ("dense", Some(0))] {
+                let key = RunKey {
+                    experiment: "rrt".into(),
+                    condition: condition.into(),
+                    config: "top".into(),
+                    landmarks: "r2-a20".into(),
+                    map: MapVariant::parse(label).unwrap(),
+                    seed,
+                };
+                let dir = l.run_dir(&key);
+                assert_eq!(l.parse_run_dir(&dir).unwrap(), key, "{}", dir.display());
+            }
+        }
+    }
+
+    #[test]
+    fn todays_folders_keep_their_names() {
+        let key = RunKey {
+            experiment: "trajopt".into(),
+            condition: DEFAULT_CONDITION.into(),
+            config: "bottom".into(),
+            landmarks: "r1-a30".into(),
+            map: MapVariant::parse("Quad-trace-0.5").unwrap(),
+            seed: None,
+        };
+        assert_eq!(
+            Layout::repository().run_dir(&key),
+            Path::new("results/planning/trajopt/bottom/r1-a30/quad-trace-0.5")
+        );
+        assert_eq!(
+            Layout::repository().landmark_set("r2-a20"),
+            Path::new("results/warehouse/r2-a20.csv")
+        );
+        assert!(
+            Layout::repository()
+                .parse_run_dir(Path::new("results/planning/rrt/top"))
+                .is_err()
+        );
+    }
+}
