@@ -17,6 +17,16 @@ pub enum FifError {
         /// box maximum.
         max: [f64; 3],
     },
+    /// A query position lies in a block a block-sparse field has not allocated.
+    #[error("position ({x}, {y}, {z}) is not covered by the field's allocated blocks")]
+    NotCovered {
+        /// x of the query.
+        x: f64,
+        /// y of the query.
+        y: f64,
+        /// z of the query.
+        z: f64,
+    },
     /// A quaternion's norm is too far from 1.
     #[error("quaternion (qw,qx,qy,qz) = ({w}, {x}, {y}, {z}) has norm {norm}, not 1 within {tol}")]
     NonUnitQuaternion {

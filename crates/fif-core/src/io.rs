@@ -56,13 +56,13 @@ pub struct FieldHeader {
 }
 
 /// A writer that hashes what passes through it.
-struct Hashing<W> {
-    inner: W,
-    hash: u64,
+pub(crate) struct Hashing<W> {
+    pub(crate) inner: W,
+    pub(crate) hash: u64,
 }
 
 impl<W> Hashing<W> {
-    fn new(inner: W) -> Self {
+    pub(crate) fn new(inner: W) -> Self {
         Self {
             inner,
             hash: crate::hash::fnv1a(b""),
@@ -86,14 +86,14 @@ impl<W: Write> Write for Hashing<W> {
 
 impl<R: Read> Hashing<R> {
     /// Reads exactly `buf.len()` bytes, hashing them.
-    fn read_hashed(&mut self, buf: &mut [u8]) -> std::io::Result<()> {
+    pub(crate) fn read_hashed(&mut self, buf: &mut [u8]) -> std::io::Result<()> {
         self.inner.read_exact(buf)?;
         self.absorb(buf);
         Ok(())
     }
 }
 
-fn file_err(path: &str, why: impl Into<String>) -> FifError {
+pub(crate) fn file_err(path: &str, why: impl Into<String>) -> FifError {
     FifError::FieldFile {
         path: path.into(),
         why: why.into(),

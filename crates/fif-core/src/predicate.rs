@@ -10,6 +10,11 @@ pub trait LandmarkSelector: Sync {
     fn admits(&self, position: &Vector3, index: usize, landmark: &Point3) -> bool;
     /// A one-line description recorded in field headers.
     fn describe(&self) -> String;
+    /// A distance beyond which no landmark is admitted (m); infinite when the predicate has no
+    /// such bound. Block fields use it to update only the blocks a new landmark can reach.
+    fn max_distance(&self) -> f64 {
+        f64::INFINITY
+    }
 }
 
 /// Admits every landmark (the paper's simulation setting).
@@ -43,6 +48,9 @@ impl LandmarkSelector for DistanceRange {
     }
     fn describe(&self) -> String {
         format!("distance[{}, {}]", self.min, self.max)
+    }
+    fn max_distance(&self) -> f64 {
+        self.max
     }
 }
 
@@ -83,6 +91,9 @@ impl<A: LandmarkSelector, B: LandmarkSelector> LandmarkSelector for Both<A, B> {
     fn describe(&self) -> String {
         format!("{} & {}", self.0.describe(), self.1.describe())
     }
+    fn max_distance(&self) -> f64 {
+        self.0.max_distance().min(self.1.max_distance())
+    }
 }
 
 impl<T: LandmarkSelector + ?Sized> LandmarkSelector for &T {
@@ -92,6 +103,9 @@ impl<T: LandmarkSelector + ?Sized> LandmarkSelector for &T {
     fn describe(&self) -> String {
         (**self).describe()
     }
+    fn max_distance(&self) -> f64 {
+        (**self).max_distance()
+    }
 }
 
 impl<T: LandmarkSelector + ?Sized> LandmarkSelector for Box<T> {
@@ -100,5 +114,31 @@ impl<T: LandmarkSelector + ?Sized> LandmarkSelector for Box<T> {
     }
     fn describe(&self) -> String {
         (**self).describe()
+    }
+    fn max_distance(&self) -> f64 {
+        (**self).max_distance()
+    }
+}
+
+/// A selector seen through a subset of the landmarks: index `i` of the subset is landmark
+/// `ids[i]` of the full set (so an index-based predicate such as [`ViewCone`] still applies).
+#[derive(Debug, Clone, Copy)]
+pub struct Remapped<'a, P: ?Sized> {
+    /// The selector over the full set.
+    pub inner: &'a P,
+    /// Full-set index of each subset landmark.
+    pub ids: &'a [usize],
+}
+
+impl<P: LandmarkSelector + ?Sized> LandmarkSelector for Remapped<'_, P> {
+    #[inline(always)]
+    fn admits(&self, position: &Vector3, index: usize, landmark: &Point3) -> bool {
+        self.inner.admits(position, self.ids[index], landmark)
+    }
+    fn describe(&self) -> String {
+        self.inner.describe()
+    }
+    fn max_distance(&self) -> f64 {
+        self.inner.max_distance()
     }
 }

@@ -1,14 +1,18 @@
 //! The Fisher Information Field: positional factors stored at lattice points in one flat,
 //! contiguous buffer (Sec. V-A, eqs. `general_info_pif`, `general_trace_pif`).
 
+mod block;
+mod block_io;
 mod build;
 mod lattice;
 mod query;
 
 pub use crate::scalar::{FactorScalar, dot};
+pub use block::{BlockField, BlockFieldQuery, BlockKey, DEFAULT_BLOCK_SIZE, MAX_BLOCK_SIZE};
+pub use block_io::{BLOCK_FILE_MAGIC, BLOCK_FILE_VERSION, BlockHeader};
 pub use build::BuildOptions;
 pub use lattice::{LATTICE_TOLERANCE, Lattice, TrilinearCell};
-pub use query::{FieldQuery, QueryAt};
+pub use query::{CornerFactors, FactorSource, FieldQuery, QueryAt};
 
 use serde::{Deserialize, Serialize};
 
