@@ -19,7 +19,12 @@ setup:
 
 # The test suite (the command CI runs). The COLMAP tests run when .venv exists (`just setup`).
 test:
-    cargo test --release --workspace
+    cargo test --release --locked --workspace
+
+# The Python package (crates/fif-py): build it into .venv with maturin and run its tests.
+py: setup
+    cargo build --release --bin fif
+    bash tools/py-test.sh
 
 # Build and query timings of the core in the paper's setting (divan).
 bench-core:
@@ -28,7 +33,7 @@ bench-core:
 # Formatting and lints.
 check:
     cargo fmt --all --check
-    cargo clippy --release --workspace --all-targets
+    cargo clippy --release --workspace --all-targets -- -D warnings
 
 # --- Simulation experiments (Section VI-A); each writes results/<name>/ and figures/ ---
 # (harness binaries: `--quick` lays experiments/config/<name>.quick.toml over the config and writes
