@@ -14,7 +14,6 @@ use crate::maps::Camera;
 /// landmarks in the field of view at depths `[d_min, d_max]` (seeded).
 #[pyfunction]
 #[pyo3(signature = (model, metric="det", m=10, d_min=1.0, d_max=3.0, sets=50, seed=0, camera=None))]
-#[allow(clippy::too_many_arguments)]
 pub fn threshold(
     model: &str,
     metric: &str,
@@ -28,10 +27,14 @@ pub fn threshold(
     let spec: ModelSpec = model.parse().map_err(to_py)?;
     let metric: Metric = metric.parse().map_err(to_py)?;
     if !(1..=100_000).contains(&m) || !(1..=1_000_000).contains(&sets) {
-        return Err(value_error(format!("m {m} must be in 1..=1e5 and sets {sets} in 1..=1e6")));
+        return Err(value_error(format!(
+            "m {m} must be in 1..=1e5 and sets {sets} in 1..=1e6"
+        )));
     }
     if !(d_min > 0.0 && d_max >= d_min && d_max <= fif_core::limits::MAX_COORDINATE) {
-        return Err(value_error(format!("need 0 < d_min <= d_max <= 1e6 (got {d_min}, {d_max})")));
+        return Err(value_error(format!(
+            "need 0 < d_min <= d_max <= 1e6 (got {d_min}, {d_max})"
+        )));
     }
     let camera = camera.map_or_else(PinholeCamera::default, |c| c.inner);
     let s = fif_sim::threshold_landmark_sets(m, d_min, d_max, camera.half_hfov(), sets, seed);
@@ -40,7 +43,9 @@ pub fn threshold(
             PointCloudMap::new(x.to_vec(), camera, AllLandmarks, 1.0)
         }),
         Some(vis) => {
-            let kind = spec.kind().ok_or_else(|| value_error("a field model has a kind"))?;
+            let kind = spec
+                .kind()
+                .ok_or_else(|| value_error("a field model has a kind"))?;
             information_threshold(&s, metric, |x| {
                 DirectMap::new(vis.clone(), kind, x.to_vec(), AllLandmarks, 1.0)
             })
@@ -62,10 +67,18 @@ pub fn potential<'py>(
     derivative: bool,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let p = InfoPotential::new(epsilon).map_err(to_py)?;
-    let v = values.as_slice().map_err(|e| value_error(format!("values: {e}")))?;
+    let v = values
+        .as_slice()
+        .map_err(|e| value_error(format!("values: {e}")))?;
     let out: Vec<f64> = v
         .iter()
-        .map(|&x| if derivative { p.derivative(x) } else { p.cost(x) })
+        .map(|&x| {
+            if derivative {
+                p.derivative(x)
+            } else {
+                p.cost(x)
+            }
+        })
         .collect();
     Ok(PyArray1::from_vec(py, out))
 }
@@ -82,19 +95,28 @@ impl Scene {
     #[staticmethod]
     #[pyo3(signature = (seed=0))]
     fn warehouse(seed: u64) -> Self {
-        Self { inner: fif_scene::Scene::warehouse(seed) }
+        Self {
+            inner: fif_scene::Scene::warehouse(seed),
+        }
     }
     /// The small room.
     #[staticmethod]
     #[pyo3(signature = (seed=0))]
     fn room(seed: u64) -> Self {
-        Self { inner: fif_scene::Scene::room(seed) }
+        Self {
+            inner: fif_scene::Scene::room(seed),
+        }
     }
     /// `(B, 2, 3)` box corners `[min, max]`.
     fn boxes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let b = self.inner.boxes();
-        let v: Vec<f64> = b.iter().flat_map(|a| a.min.into_iter().chain(a.max)).collect();
-        Ok(PyArray1::from_vec(py, v).reshape([b.len(), 2, 3])?.into_any())
+        let v: Vec<f64> = b
+            .iter()
+            .flat_map(|a| a.min.into_iter().chain(a.max))
+            .collect();
+        Ok(PyArray1::from_vec(py, v)
+            .reshape([b.len(), 2, 3])?
+            .into_any())
     }
     /// Exact signed distance (m) of each `(N, 3)` point to the scene's surfaces (negative inside
     /// a box).
@@ -104,12 +126,20 @@ impl Scene {
         points: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if points.shape()[1] != 3 {
-            return Err(value_error(format!("points must have shape (N, 3), got {:?}", points.shape())));
+            return Err(value_error(format!(
+                "points must have shape (N, 3), got {:?}",
+                points.shape()
+            )));
         }
-        let s = points.as_slice().map_err(|e| value_error(format!("points: {e}")))?;
+        let s = points
+            .as_slice()
+            .map_err(|e| value_error(format!("points: {e}")))?;
         let v: Vec<f64> = s
             .chunks_exact(3)
-            .map(|p| self.inner.signed_distance(&fif_scene::Vec3::new(p[0], p[1], p[2])))
+            .map(|p| {
+                self.inner
+                    .signed_distance(&fif_scene::Vec3::new(p[0], p[1], p[2]))
+            })
             .collect();
         Ok(PyArray1::from_vec(py, v))
     }

@@ -18,7 +18,10 @@ fn _fif(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<extras::Scene>()?;
     m.add_function(wrap_pyfunction!(extras::threshold, m)?)?;
     m.add_function(wrap_pyfunction!(extras::potential, m)?)?;
-    m.add("FieldFileError", m.py().get_type::<errors::FieldFileError>())?;
+    m.add(
+        "FieldFileError",
+        m.py().get_type::<errors::FieldFileError>(),
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

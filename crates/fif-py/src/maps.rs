@@ -28,7 +28,14 @@ impl Camera {
     #[new]
     #[pyo3(signature = (fx=320.0, fy=320.0, cx=320.0, cy=240.0, width=640.0, height=480.0))]
     fn new(fx: f64, fy: f64, cx: f64, cy: f64, width: f64, height: f64) -> PyResult<Self> {
-        let inner = PinholeCamera { fx, fy, cx, cy, width, height };
+        let inner = PinholeCamera {
+            fx,
+            fy,
+            cx,
+            cy,
+            width,
+            height,
+        };
         inner.validate().map_err(to_py)?;
         Ok(Self { inner })
     }
@@ -59,7 +66,9 @@ impl Model {
     /// Parses a model string (every string `fif --model` takes).
     #[staticmethod]
     fn parse(s: &str) -> PyResult<Self> {
-        Ok(Self { spec: s.parse().map_err(to_py)? })
+        Ok(Self {
+            spec: s.parse().map_err(to_py)?,
+        })
     }
     /// Whether it stores trace factors only.
     #[getter]
@@ -77,10 +86,17 @@ impl Model {
 /// Contiguous `(N, 3)` float64 points.
 fn points(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Point3>> {
     if a.shape()[1] != 3 {
-        return Err(value_error(format!("{what} must have shape (N, 3), got {:?}", a.shape())));
+        return Err(value_error(format!(
+            "{what} must have shape (N, 3), got {:?}",
+            a.shape()
+        )));
     }
-    let s = a.as_slice().map_err(|e| value_error(format!("{what}: {e}")))?;
-    Ok(s.chunks_exact(3).map(|p| Point3::new(p[0], p[1], p[2])).collect())
+    let s = a
+        .as_slice()
+        .map_err(|e| value_error(format!("{what}: {e}")))?;
+    Ok(s.chunks_exact(3)
+        .map(|p| Point3::new(p[0], p[1], p[2]))
+        .collect())
 }
 
 fn vec3(v: (f64, f64, f64)) -> [f64; 3] {
@@ -98,7 +114,9 @@ fn outside_mode(s: &str) -> PyResult<Outside> {
     match s {
         "raise" => Ok(Outside::Raise),
         "nan" => Ok(Outside::Nan),
-        _ => Err(value_error(format!("outside must be 'raise' or 'nan', got '{s}'"))),
+        _ => Err(value_error(format!(
+            "outside must be 'raise' or 'nan', got '{s}'"
+        ))),
     }
 }
 
@@ -106,7 +124,9 @@ fn query_at(s: &str) -> PyResult<QueryAt> {
     match s {
         "nearest" => Ok(QueryAt::Nearest),
         "trilinear" => Ok(QueryAt::Trilinear),
-        _ => Err(value_error(format!("at must be 'nearest' or 'trilinear', got '{s}'"))),
+        _ => Err(value_error(format!(
+            "at must be 'nearest' or 'trilinear', got '{s}'"
+        ))),
     }
 }
 
@@ -134,7 +154,10 @@ fn batch<M: InformationMap + Sync + ?Sized>(
     let result: Result<(), (usize, FifError)> = if poses.len() < PARALLEL_MIN_POSES {
         // Small batches stay on the calling thread: handing them to the pool costs more than
         // the queries.
-        out.chunks_mut(k.max(1)).zip(poses).enumerate().try_for_each(each)
+        out.chunks_mut(k.max(1))
+            .zip(poses)
+            .enumerate()
+            .try_for_each(each)
     } else {
         py.detach(|| {
             out.par_chunks_mut(k.max(1))
@@ -171,7 +194,9 @@ fn fim_batch<'py, M: InformationMap + Sync + ?Sized>(
         }
         Ok(())
     })?;
-    Ok(PyArray1::from_vec(py, v).reshape([poses.len(), 6, 6])?.into_any())
+    Ok(PyArray1::from_vec(py, v)
+        .reshape([poses.len(), 6, 6])?
+        .into_any())
 }
 
 fn metric_batch<'py, M: InformationMap + Sync + ?Sized>(
@@ -201,7 +226,9 @@ fn metric_batch<'py, M: InformationMap + Sync + ?Sized>(
         Ok(())
     })?;
     let pick = |cols: std::ops::Range<usize>| -> Vec<f64> {
-        v.chunks_exact(7).flat_map(|r| r[cols.clone()].to_vec()).collect()
+        v.chunks_exact(7)
+            .flat_map(|r| r[cols.clone()].to_vec())
+            .collect()
     };
     let value = PyArray1::from_vec(py, pick(0..1));
     let dp = PyArray1::from_vec(py, pick(1..4)).reshape([n, 3])?;
@@ -211,12 +238,20 @@ fn metric_batch<'py, M: InformationMap + Sync + ?Sized>(
 
 /// Poses from the flat contiguous float64 array the Python layer passes with its shape.
 fn poses_arg(flat: &PyReadonlyArray1<'_, f64>, shape: &[usize]) -> PyResult<Vec<Pose>> {
-    let s = flat.as_slice().map_err(|e| value_error(format!("poses: {e}")))?;
+    let s = flat
+        .as_slice()
+        .map_err(|e| value_error(format!("poses: {e}")))?;
     if shape.iter().product::<usize>() != s.len() {
-        return Err(value_error(format!("poses: shape {shape:?} does not match {} numbers", s.len())));
+        return Err(value_error(format!(
+            "poses: shape {shape:?} does not match {} numbers",
+            s.len()
+        )));
     }
     poses_from(s, shape)
 }
+
+/// `(box_min, box_max, res, dims)` as Python tuples.
+type LatticeBox = ((f64, f64, f64), (f64, f64, f64), f64, (usize, usize, usize));
 
 /// A built Fisher Information Field (a dense box; f64 or f32 factors).
 #[pyclass(module = "fif")]
@@ -231,7 +266,10 @@ fn selector(
     view_cone_deg: f64,
     range: (f64, f64),
 ) -> PyResult<Box<dyn LandmarkSelector + Send>> {
-    let dist = DistanceRange { min: range.0, max: range.1 };
+    let dist = DistanceRange {
+        min: range.0,
+        max: range.1,
+    };
     if !(range.0 >= 0.0 && range.1 >= range.0) {
         return Err(value_error(format!(
             "range ({}, {}): need 0 <= min <= max",
@@ -248,7 +286,9 @@ fn selector(
                 )));
             }
             if !(view_cone_deg > 0.0 && view_cone_deg <= 180.0) {
-                return Err(value_error(format!("view_cone_deg {view_cone_deg} must be in (0, 180]")));
+                return Err(value_error(format!(
+                    "view_cone_deg {view_cone_deg} must be in (0, 180]"
+                )));
             }
             let directions: Vec<Vector3> = d.iter().map(|p| p.coords.normalize()).collect();
             if directions.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
@@ -256,7 +296,10 @@ fn selector(
             }
             Ok(Box::new(fif_core::predicate::Both(
                 dist,
-                ViewCone { directions, max_angle: view_cone_deg.to_radians() },
+                ViewCone {
+                    directions,
+                    max_angle: view_cone_deg.to_radians(),
+                },
             )))
         }
     }
@@ -291,7 +334,6 @@ impl Field {
     /// Builds a field (see the `fif` package docs for the arguments).
     #[staticmethod]
     #[pyo3(signature = (landmarks, model, box_min, box_max, res, camera=None, gp_params=None, view_dirs=None, view_cone_deg=60.0, range=(0.0, f64::INFINITY), sigma=1.0, f32=false, threads=None, memory_budget=None))]
-    #[allow(clippy::too_many_arguments)]
     fn build(
         py: Python<'_>,
         landmarks: PyReadonlyArray2<'_, f64>,
@@ -319,7 +361,9 @@ impl Field {
             .visibility(&camera, gp.as_ref())
             .map_err(to_py)?
             .ok_or_else(|| value_error("model 'pc' has no field: use fif.PointCloud"))?;
-        let kind = spec.kind().ok_or_else(|| value_error("a field model has a kind"))?;
+        let kind = spec
+            .kind()
+            .ok_or_else(|| value_error("a field model has a kind"))?;
         let lattice = Lattice::new(vec3(box_min), vec3(box_max), res).map_err(to_py)?;
         let lm = points(&landmarks, "landmarks")?;
         let dirs = view_dirs.map(|d| points(&d, "view_dirs")).transpose()?;
@@ -328,17 +372,24 @@ impl Field {
             .num_threads(threads.unwrap_or(0))
             .build()
             .map_err(|e| value_error(format!("threads: {e}")))?;
-        let opts = || BuildOptions { sigma: Some(sigma), progress: None, memory_budget };
-        let inner = py.detach(|| {
-            pool.install(|| {
-                if f32 {
-                    fif_core::Field::build(vis, kind, lattice, &lm, &*sel, opts()).map(AnyField::F32)
-                } else {
-                    fif_core::Field::build(vis, kind, lattice, &lm, &*sel, opts()).map(AnyField::F64)
-                }
+        let opts = || BuildOptions {
+            sigma: Some(sigma),
+            progress: None,
+            memory_budget,
+        };
+        let inner = py
+            .detach(|| {
+                pool.install(|| {
+                    if f32 {
+                        fif_core::Field::build(vis, kind, lattice, &lm, &*sel, opts())
+                            .map(AnyField::F32)
+                    } else {
+                        fif_core::Field::build(vis, kind, lattice, &lm, &*sel, opts())
+                            .map(AnyField::F64)
+                    }
+                })
             })
-        })
-        .map_err(to_py)?;
+            .map_err(to_py)?;
         Ok(Self { inner })
     }
 
@@ -356,27 +407,64 @@ impl Field {
 
     /// `(M, 6, 6)` FIMs at `poses`.
     #[pyo3(signature = (poses, shape, at="trilinear", outside="raise"))]
-    fn _fim<'py>(&self, py: Python<'py>, poses: PyReadonlyArray1<'py, f64>, shape: Vec<usize>, at: &str, outside: &str) -> PyResult<Bound<'py, PyAny>> {
-        let (p, at, o) = (poses_arg(&poses, &shape)?, query_at(at)?, outside_mode(outside)?);
+    fn _fim<'py>(
+        &self,
+        py: Python<'py>,
+        poses: PyReadonlyArray1<'py, f64>,
+        shape: Vec<usize>,
+        at: &str,
+        outside: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (p, at, o) = (
+            poses_arg(&poses, &shape)?,
+            query_at(at)?,
+            outside_mode(outside)?,
+        );
         with_query!(self, at, |q| fim_batch(py, &q, &p, o))
     }
 
     /// A metric at `poses`; with `grad`, `(value, d_position, d_rotation)`.
     #[pyo3(signature = (poses, shape, metric, grad=false, at="trilinear", outside="raise"))]
-    fn _metric<'py>(&self, py: Python<'py>, poses: PyReadonlyArray1<'py, f64>, shape: Vec<usize>, metric: &str, grad: bool, at: &str, outside: &str) -> PyResult<Bound<'py, PyAny>> {
-        let (p, at, o) = (poses_arg(&poses, &shape)?, query_at(at)?, outside_mode(outside)?);
+    fn _metric<'py>(
+        &self,
+        py: Python<'py>,
+        poses: PyReadonlyArray1<'py, f64>,
+        shape: Vec<usize>,
+        metric: &str,
+        grad: bool,
+        at: &str,
+        outside: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (p, at, o) = (
+            poses_arg(&poses, &shape)?,
+            query_at(at)?,
+            outside_mode(outside)?,
+        );
         with_query!(self, at, |q| metric_batch(py, &q, &p, metric, grad, o))
     }
 
     /// Whether each `(M, 3)` position lies in the field's box.
-    fn covers<'py>(&self, py: Python<'py>, positions: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    fn covers<'py>(
+        &self,
+        py: Python<'py>,
+        positions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
         let l = self.lattice();
         let pts = points(&positions, "positions")?;
-        Ok(PyArray1::from_vec(py, pts.iter().map(|p| l.check_inside(&p.coords).is_ok()).collect()))
+        Ok(PyArray1::from_vec(
+            py,
+            pts.iter()
+                .map(|p| l.check_inside(&p.coords).is_ok())
+                .collect(),
+        ))
     }
 
     /// Adds landmarks (all admitted; the factor is a sum over landmarks).
-    fn add_landmarks(&mut self, py: Python<'_>, landmarks: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+    fn add_landmarks(
+        &mut self,
+        py: Python<'_>,
+        landmarks: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<()> {
         let lm = points(&landmarks, "landmarks")?;
         let sel = fif_core::AllLandmarks;
         py.detach(|| match &mut self.inner {
@@ -387,7 +475,11 @@ impl Field {
     }
 
     /// Removes landmarks that were added (all admitted).
-    fn remove_landmarks(&mut self, py: Python<'_>, landmarks: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+    fn remove_landmarks(
+        &mut self,
+        py: Python<'_>,
+        landmarks: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<()> {
         let lm = points(&landmarks, "landmarks")?;
         let sel = fif_core::AllLandmarks;
         py.detach(|| match &mut self.inner {
@@ -404,11 +496,15 @@ impl Field {
             AnyField::F64(f) => (fif_core::VisibilityApprox::name(f.model()), f.kind()),
             AnyField::F32(f) => (fif_core::VisibilityApprox::name(f.model()), f.kind()),
         };
-        if kind == fif_core::FactorKind::Trace { name.replacen(':', "-trace:", 1) } else { name }
+        if kind == fif_core::FactorKind::Trace {
+            name.replacen(':', "-trace:", 1)
+        } else {
+            name
+        }
     }
     /// `(box_min, box_max, res, dims)` of the lattice.
     #[getter]
-    fn lattice_box(&self) -> ((f64, f64, f64), (f64, f64, f64), f64, (usize, usize, usize)) {
+    fn lattice_box(&self) -> LatticeBox {
         let l = self.lattice();
         let t = |a: [f64; 3]| (a[0], a[1], a[2]);
         (t(l.min), t(l.max), l.res, (l.dims[0], l.dims[1], l.dims[2]))
@@ -431,7 +527,11 @@ impl Field {
     }
     fn __repr__(&self) -> String {
         let (a, b, r, d) = self.lattice_box();
-        format!("Field(model='{}', box={a:?}..{b:?}, res={r}, dims={d:?}, {})", self.model(), self.precision())
+        format!(
+            "Field(model='{}', box={a:?}..{b:?}, res={r}, dims={d:?}, {})",
+            self.model(),
+            self.precision()
+        )
     }
 }
 
@@ -445,29 +545,73 @@ pub struct PointCloud {
 impl PointCloud {
     #[new]
     #[pyo3(signature = (landmarks, camera=None, range=(0.0, f64::INFINITY), sigma=1.0))]
-    fn new(landmarks: PyReadonlyArray2<'_, f64>, camera: Option<Camera>, range: (f64, f64), sigma: f64) -> PyResult<Self> {
+    fn new(
+        landmarks: PyReadonlyArray2<'_, f64>,
+        camera: Option<Camera>,
+        range: (f64, f64),
+        sigma: f64,
+    ) -> PyResult<Self> {
         let lm = points(&landmarks, "landmarks")?;
         let camera = camera.map_or_else(PinholeCamera::default, |c| c.inner);
         let sel = selector(lm.len(), None, 60.0, range)?;
-        Ok(Self { inner: PointCloudMap::new(lm, camera, sel, sigma).map_err(to_py)? })
+        Ok(Self {
+            inner: PointCloudMap::new(lm, camera, sel, sigma).map_err(to_py)?,
+        })
     }
 
     #[pyo3(signature = (poses, shape, at="direct", outside="raise"))]
-    fn _fim<'py>(&self, py: Python<'py>, poses: PyReadonlyArray1<'py, f64>, shape: Vec<usize>, at: &str, outside: &str) -> PyResult<Bound<'py, PyAny>> {
+    fn _fim<'py>(
+        &self,
+        py: Python<'py>,
+        poses: PyReadonlyArray1<'py, f64>,
+        shape: Vec<usize>,
+        at: &str,
+        outside: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
         direct_only(at)?;
-        fim_batch(py, &self.inner, &poses_arg(&poses, &shape)?, outside_mode(outside)?)
+        fim_batch(
+            py,
+            &self.inner,
+            &poses_arg(&poses, &shape)?,
+            outside_mode(outside)?,
+        )
     }
 
     #[pyo3(signature = (poses, shape, metric, grad=false, at="direct", outside="raise"))]
-    fn _metric<'py>(&self, py: Python<'py>, poses: PyReadonlyArray1<'py, f64>, shape: Vec<usize>, metric: &str, grad: bool, at: &str, outside: &str) -> PyResult<Bound<'py, PyAny>> {
+    fn _metric<'py>(
+        &self,
+        py: Python<'py>,
+        poses: PyReadonlyArray1<'py, f64>,
+        shape: Vec<usize>,
+        metric: &str,
+        grad: bool,
+        at: &str,
+        outside: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
         direct_only(at)?;
-        metric_batch(py, &self.inner, &poses_arg(&poses, &shape)?, metric, grad, outside_mode(outside)?)
+        metric_batch(
+            py,
+            &self.inner,
+            &poses_arg(&poses, &shape)?,
+            metric,
+            grad,
+            outside_mode(outside)?,
+        )
     }
 
     /// Landmarks visible from each pose (the exact camera).
-    fn _visible_count<'py>(&self, py: Python<'py>, poses: PyReadonlyArray1<'py, f64>, shape: Vec<usize>) -> PyResult<Bound<'py, PyArray1<u64>>> {
+    fn _visible_count<'py>(
+        &self,
+        py: Python<'py>,
+        poses: PyReadonlyArray1<'py, f64>,
+        shape: Vec<usize>,
+    ) -> PyResult<Bound<'py, PyArray1<u64>>> {
         let p = poses_arg(&poses, &shape)?;
-        let v: Vec<u64> = py.detach(|| p.par_iter().map(|q| self.inner.visible_count(q) as u64).collect());
+        let v: Vec<u64> = py.detach(|| {
+            p.par_iter()
+                .map(|q| self.inner.visible_count(q) as u64)
+                .collect()
+        });
         Ok(PyArray1::from_vec(py, v))
     }
 }
