@@ -42,7 +42,7 @@ pub struct CommonArgs {
     /// Small run for CI (fewer poses, maps and repetitions).
     #[arg(long)]
     pub quick: bool,
-    /// Results folder (default: results/<experiment>).
+    /// Results folder (default: `results/<experiment>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Figures folder.

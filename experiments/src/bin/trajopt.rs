@@ -124,7 +124,7 @@ impl Default for Config {
     }
 }
 
-/// Our warehouse's four problems (shelf rows at y in [4,5], [8,9], [12,13], [16,17] from x = 6 to
+/// Our warehouse's four problems (shelf rows at y in `[4,5]`, `[8,9]`, `[12,13]`, `[16,17]` from x = 6 to
 /// 44; open area y > 19; the x = 50 wall is plain): each 12-16 m, at 2-2.5 m height.
 fn default_configurations() -> Vec<StartGoal> {
     let sg = |name: &str, start: [f64; 4], goal: [f64; 4]| StartGoal {
