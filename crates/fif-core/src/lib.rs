@@ -44,6 +44,7 @@
 //! - [`io`]: the versioned field file.
 
 pub mod atomic;
+pub mod batch;
 pub mod camera;
 pub mod direct_map;
 pub mod error;
