@@ -16,6 +16,8 @@ pub mod layout;
 pub mod optimal_views;
 pub mod page;
 pub mod paper;
+#[cfg(feature = "colmap")]
+pub mod pipeline;
 pub mod planning;
 pub mod smoothness;
 #[cfg(test)]

@@ -63,35 +63,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
                     .find(|&i| maps[i] == m && metrics[i] == k)
                     .map(|i| med[i])
             };
-            if let (Some(a), Some(b), Some(c), Some(d), Some(e), Some(g)) = (
-                get("Q-I-0.8", "det"),
-                get("Q-I-0.5", "det"),
-                get("Q-I-0.8", "mineig"),
-                get("Q-I-0.5", "mineig"),
-                get("Q-I-0.5", "trace"),
-                get("Q-I-0.8", "trace"),
-            ) {
-                let _ = writeln!(
-                    s,
-                    "Claim: v_alpha = 0.8 beats 0.5 with det and the smallest eigenvalue, but 0.5 beats 0.8 with the trace. Rule: the three median comparisons hold. {}\n",
-                    verdict(a < b && c < d && e < g)
-                );
-            }
-            let gp_series: Vec<(usize, f64)> = [30usize, 50, 70, 100, 120, 150]
-                .iter()
-                .filter_map(|n| get(&format!("G-I-{n}"), "det").map(|v| (*n, v)))
-                .collect();
-            if gp_series.len() >= 3 {
-                let line: Vec<String> = gp_series
-                    .iter()
-                    .map(|(n, v)| format!("N_s {n}: {}", f(*v)))
-                    .collect();
-                let _ = writeln!(
-                    s,
-                    "More GP samples, det medians: {}. The paper says the gain saturates around N_s = 70; here it keeps decreasing slowly (our axes are sampled finely, the paper's 10 deg grid floors the error).\n",
-                    line.join(", ")
-                );
-            }
+            quadratic_and_samples_claims(&get, &mut s);
             s.push_str(&run_line(dir, "optimal_views"));
             s.push_str("\n\n");
         }
@@ -99,4 +71,39 @@ pub fn section(dir: &Path) -> Result<String, String> {
     }
 
     Ok(s)
+}
+
+/// The claims on v_alpha (0.8 against 0.5) and on the number of GP samples, from `get(map,
+/// metric)`, the median angle.
+fn quadratic_and_samples_claims(get: &dyn Fn(&str, &str) -> Option<f64>, s: &mut String) {
+    let f = |v: f64| format_number(v, 2);
+    if let (Some(a), Some(b), Some(c), Some(d), Some(e), Some(g)) = (
+        get("Q-I-0.8", "det"),
+        get("Q-I-0.5", "det"),
+        get("Q-I-0.8", "mineig"),
+        get("Q-I-0.5", "mineig"),
+        get("Q-I-0.5", "trace"),
+        get("Q-I-0.8", "trace"),
+    ) {
+        let _ = writeln!(
+            s,
+            "Claim: v_alpha = 0.8 beats 0.5 with det and the smallest eigenvalue, but 0.5 beats 0.8 with the trace. Rule: the three median comparisons hold. {}\n",
+            verdict(a < b && c < d && e < g)
+        );
+    }
+    let gp_series: Vec<(usize, f64)> = [30usize, 50, 70, 100, 120, 150]
+        .iter()
+        .filter_map(|n| get(&format!("G-I-{n}"), "det").map(|v| (*n, v)))
+        .collect();
+    if gp_series.len() >= 3 {
+        let line: Vec<String> = gp_series
+            .iter()
+            .map(|(n, v)| format!("N_s {n}: {}", f(*v)))
+            .collect();
+        let _ = writeln!(
+            s,
+            "More GP samples, det medians: {}. The paper says the gain saturates around N_s = 70; here it keeps decreasing slowly (our axes are sampled finely, the paper's 10 deg grid floors the error).\n",
+            line.join(", ")
+        );
+    }
 }

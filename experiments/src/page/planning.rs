@@ -47,13 +47,24 @@ fn pooled_failure(loc: &Table, planner: &str, pick: &dyn Fn(&str) -> bool) -> Op
 
 /// Section VI-B: planning, localization failures, planning time and memory.
 pub fn section(dir: &Path) -> Result<String, String> {
-    let f = |v: f64| format_number(v, 2);
     let mut s = String::from("## Planning in the warehouse (Section VI-B)\n\n");
     s.push_str(
         "Our procedural warehouse replaces the paper's Unreal scene, our ray caster its renderer, and\n\
          COLMAP (pycolmap 4.2.1) maps it from known poses and localizes the planned views. Pipeline:\n\
          `just map-warehouse`, `just rrt`, `just trajopt`, `just plan-eval` (or `just reproduce`).\n\n",
     );
+    landmarks_and_memory(dir, &mut s);
+    let loc = Table::read_csv(&dir.join("planning").join("localization.csv")).ok();
+    failure_rates(dir, loc.as_ref(), &mut s);
+    trajopt_times(dir, &mut s);
+    query_time_claim(dir, &mut s);
+    failure_claims(loc.as_ref(), &mut s);
+    s.push('\n');
+    Ok(s)
+}
+
+/// The landmark sets' table and the maps' memory.
+fn landmarks_and_memory(dir: &Path, s: &mut String) {
     // Landmarks and memory.
     match load(dir, "warehouse") {
         Some(t) => {
@@ -65,15 +76,17 @@ pub fn section(dir: &Path) -> Result<String, String> {
         }
         None => s.push_str("Warehouse not mapped yet (`just map-warehouse`).\n\n"),
     }
-    let planning = dir.join("planning");
-    if let Ok(t) = Table::read_csv(&planning.join("rrt").join("memory.csv")) {
+    if let Ok(t) = Table::read_csv(&dir.join("planning").join("rrt").join("memory.csv")) {
         s.push_str("### Memory (Table `tb:plan_sim_spec`, left part; paper at 1 m voxels: Q-I 108 MB, Q-T 3 MB, GP-I 578 MB, GP-T 17 MB; ESDF 0.1 m 485 MB)\n\n");
         s.push_str(&t.to_markdown(2));
         s.push_str("\n\n");
     }
+}
+
+/// Table `tb:rrt_fail_rate`: ours beside the paper's, then every localized run.
+fn failure_rates(dir: &Path, loc: Option<&Table>, s: &mut String) {
     // Localization failure rates.
-    let loc = Table::read_csv(&planning.join("localization.csv")).ok();
-    match &loc {
+    match loc {
         Some(loc) => {
             s.push_str(
                 "### Localization failure rate of the RRT* paths (Table `tb:rrt_fail_rate`)\n\n",
@@ -124,16 +137,29 @@ pub fn section(dir: &Path) -> Result<String, String> {
         }
         None => s.push_str("Planned motions not localized yet (`just plan-eval`).\n\n"),
     }
+}
+
+/// Table `tb:traj_aver_iter_times`.
+fn trajopt_times(dir: &Path, s: &mut String) {
     // Trajectory optimisation iterations and time.
-    if let Ok(t) = Table::read_csv(&planning.join("trajopt").join("traj_aver_iter_times.csv")) {
+    if let Ok(t) = Table::read_csv(
+        &dir.join("planning")
+            .join("trajopt")
+            .join("traj_aver_iter_times.csv"),
+    ) {
         s.push_str("### Trajectory optimisation: iterations and time (Table `tb:traj_aver_iter_times`)\n\n");
         s.push_str("Paper (r2-a20 / r1-a30, mean iterations and seconds): No Info 59.0 / 0.057 and 59.0 / 0.054; PC-det 12.8 / 44.49 and 9.0 / 12.68; PC-trace 17.5 / 65.74 and 16.3 / 31.10; GP-det 100.0 / 1.35 and 62.5 / 0.99; GP-trace 99.0 / 0.39 and 93.8 / 0.40; Quad-det 85.8 / 0.35 and 61.8 / 0.26; Quad-trace 90.8 / 0.13 and 79.0 / 0.12.\n\n");
         s.push_str(&t.to_markdown(3));
         s.push_str("\n\n");
     }
+}
+
+/// The planning-time claim: the fields' information queries against the point cloud's.
+fn query_time_claim(dir: &Path, s: &mut String) {
+    let f = |v: f64| format_number(v, 2);
     // Verdicts.
     s.push_str("### Claims\n\n");
-    let rrt = Table::read_csv(&planning.join("rrt").join("summary.csv")).ok();
+    let rrt = Table::read_csv(&dir.join("planning").join("rrt").join("summary.csv")).ok();
     let mean_us = |pick: &dyn Fn(&str) -> bool| -> Option<f64> {
         let t = rrt.as_ref()?;
         let (m, us) = (strs(t, "map"), nums(t, "info_query_us"));
@@ -162,7 +188,12 @@ pub fn section(dir: &Path) -> Result<String, String> {
         }
         _ => s.push_str("- FIF vs point cloud query time: RRT* not run yet.\n"),
     }
-    if let Some(loc) = &loc {
+}
+
+/// The failure-rate claims of both planners.
+fn failure_claims(loc: Option<&Table>, s: &mut String) {
+    let f = |v: f64| format_number(v, 2);
+    if let Some(loc) = loc {
         for planner in ["rrt", "trajopt"] {
             let none = pooled_failure(loc, planner, &|m| slug(m) == "no-info");
             let info = pooled_failure(loc, planner, &|m| slug(m) != "no-info");
@@ -188,6 +219,4 @@ pub fn section(dir: &Path) -> Result<String, String> {
             );
         }
     }
-    s.push('\n');
-    Ok(s)
 }
