@@ -3,49 +3,35 @@
 #![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use fif_core::{AllLandmarks, InformationMap, PinholeCamera, PointCloudMap};
 
-struct Dir(PathBuf);
+mod common;
+
+use common::s;
+
+/// A scratch folder of this test file.
+struct Dir(common::Dir);
 
 impl Dir {
     fn new(name: &str) -> Self {
-        let d = std::env::temp_dir().join(format!("fif-cli-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        Dir(d)
+        Dir(common::Dir::new("cli", name))
     }
     fn file(&self, name: &str, text: &str) -> PathBuf {
-        let p = self.0.join(name);
-        std::fs::write(&p, text).unwrap();
-        p
+        self.0.file(name, text)
     }
     fn path(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
+        self.0.path(name)
     }
 }
 
 fn fif(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_fif"))
-        .args(args)
-        .output()
-        .expect("runs");
+    let out = common::run(args);
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into(),
         String::from_utf8_lossy(&out.stderr).into(),
     )
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// Writes the paper-like landmarks and poses; returns their paths.
@@ -680,7 +666,7 @@ fn demo_runs_and_writes_its_files() {
     let (ok, out, err) = fif(&[
         "demo",
         "--out",
-        s(&d.0),
+        s(&d.0.0),
         "--model",
         "quad:0.5",
         "--poses",

@@ -3,57 +3,24 @@
 //! exit status 2 with exactly one line on stderr, no panic, and no output file.
 #![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-struct Dir(PathBuf);
+use common::s;
 
-impl Dir {
-    fn new(name: &str) -> Self {
-        let d = std::env::temp_dir().join(format!("fif-hostile-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        Dir(d)
-    }
-    fn file(&self, name: &str, text: &str) -> PathBuf {
-        let p = self.0.join(name);
-        std::fs::write(&p, text).unwrap();
-        p
-    }
-    fn path(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-    /// The names in the folder, hidden ones included.
-    fn names(&self) -> Vec<String> {
-        let mut v: Vec<String> = std::fs::read_dir(&self.0)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
+fn dir(name: &str) -> common::Dir {
+    common::Dir::new("hostile", name)
 }
 
 fn fif(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_fif"))
-        .args(args)
-        .output()
-        .expect("runs");
+    let out = common::run(args);
     (
         out.status.code(),
         String::from_utf8_lossy(&out.stdout).into(),
         String::from_utf8_lossy(&out.stderr).into(),
     )
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// Expects a clean refusal: status 2, one stderr line containing every needle, no panic.
@@ -87,21 +54,21 @@ fn all_finite(csv: &Path) -> bool {
         .all(|c| c.parse::<f64>().map(f64::is_finite).unwrap_or(false))
 }
 
-fn landmarks(d: &Dir) -> PathBuf {
+fn landmarks(d: &common::Dir) -> PathBuf {
     d.file(
         "lm.csv",
         "x,y,z\n1,0,3\n-1,0.5,3\n0,-1,2\n2,1,4\n0.5,0.2,2.5\n",
     )
 }
 
-fn poses(d: &Dir) -> PathBuf {
+fn poses(d: &common::Dir) -> PathBuf {
     d.file(
         "poses.csv",
         "tx,ty,tz,qw,qx,qy,qz\n0,0,0,1,0,0,0\n0.2,0.1,0,1,0,0,0\n",
     )
 }
 
-fn small_field(d: &Dir, model: &str) -> PathBuf {
+fn small_field(d: &common::Dir, model: &str) -> PathBuf {
     let lm = landmarks(d);
     let f = d.path("f.fif");
     succeeds(&[
@@ -124,7 +91,7 @@ fn small_field(d: &Dir, model: &str) -> PathBuf {
 
 #[test]
 fn regression_lattice_size_overflow() {
-    let d = Dir::new("overflow");
+    let d = dir("overflow");
     let lm = landmarks(&d);
     let out = d.path("f.fif");
     // Extents of 1e30 (wrapped to a 0-point field before) are beyond the coordinate bound.
@@ -189,7 +156,7 @@ fn regression_lattice_size_overflow() {
 
 #[test]
 fn regression_allocation_aborts() {
-    let d = Dir::new("alloc");
+    let d = dir("alloc");
     let lm = landmarks(&d);
     let out = d.path("f.fif");
     // 1e9 points x 210 numbers.
@@ -267,7 +234,7 @@ fn regression_allocation_aborts() {
 
 #[test]
 fn regression_extreme_values_gave_nan_with_exit_0() {
-    let d = Dir::new("extreme");
+    let d = dir("extreme");
     // A landmark 1e-160 m from the lattice point at the origin (and from the camera of pose 0).
     let lm = d.file(
         "lm.csv",
@@ -345,7 +312,7 @@ fn regression_extreme_values_gave_nan_with_exit_0() {
 
 #[test]
 fn regression_sigma_validated_in_every_subcommand() {
-    let d = Dir::new("sigma");
+    let d = dir("sigma");
     let (lm, p) = (landmarks(&d), poses(&d));
     let out = d.path("o.csv");
     for bad in ["0", "NaN", "inf", "-1", "1e9"] {
@@ -412,7 +379,7 @@ fn find(bytes: &[u8], needle: &[u8]) -> usize {
 
 #[test]
 fn regression_field_header_outside_the_checksum() {
-    let d = Dir::new("header");
+    let d = dir("header");
     let f = small_field(&d, "gp:30");
     let p = poses(&d);
     let good = std::fs::read(&f).unwrap();
@@ -460,7 +427,7 @@ fn regression_field_header_outside_the_checksum() {
 
 #[test]
 fn regression_csv_cell_count_unchecked() {
-    let d = Dir::new("cells");
+    let d = dir("cells");
     let p = poses(&d);
     let out = d.path("o.csv");
     let comma = d.file("comma.csv", "x,y,z\n2,311,2,734,1,5\n");
@@ -497,7 +464,7 @@ fn regression_csv_cell_count_unchecked() {
 
 #[test]
 fn regression_out_equal_to_an_input_destroyed_it() {
-    let d = Dir::new("sameout");
+    let d = dir("sameout");
     let (lm, p) = (landmarks(&d), poses(&d));
     let f = small_field(&d, "quad:0.5");
     let (lm0, p0, f0) = (
@@ -585,7 +552,7 @@ fn regression_out_equal_to_an_input_destroyed_it() {
 #[test]
 fn regression_atomic_writes_renamed_over_anything() {
     use std::os::unix::fs::FileTypeExt;
-    let d = Dir::new("special");
+    let d = dir("special");
     let (lm, p) = (landmarks(&d), poses(&d));
     let eval_to = |out: &str| {
         fif(&[
@@ -679,7 +646,7 @@ fn regression_atomic_writes_renamed_over_anything() {
 
 #[test]
 fn regression_interrupted_write_left_a_temporary_file() {
-    let d = Dir::new("sigint");
+    let d = dir("sigint");
     let lm = d.file(
         "lm.csv",
         &(0..400)
@@ -733,7 +700,7 @@ fn regression_interrupted_write_left_a_temporary_file() {
 
 #[test]
 fn regression_panics_on_ordinary_arguments() {
-    let d = Dir::new("panics");
+    let d = dir("panics");
     let out = d.path("x.csv");
     refused(
         &[
@@ -759,7 +726,7 @@ fn regression_panics_on_ordinary_arguments() {
 
 #[test]
 fn regression_hangs_without_bounds() {
-    let d = Dir::new("hangs");
+    let d = dir("hangs");
     let p = poses(&d);
     refused(
         &[
@@ -781,7 +748,7 @@ fn regression_hangs_without_bounds() {
 
 #[test]
 fn regression_simulate_accepted_min_greater_than_max() {
-    let d = Dir::new("minmax");
+    let d = dir("minmax");
     let out = d.path("x.csv");
     for kind in ["landmarks", "poses"] {
         refused(
@@ -803,7 +770,7 @@ fn regression_simulate_accepted_min_greater_than_max() {
 
 #[test]
 fn regression_options_silently_ignored() {
-    let d = Dir::new("ignored");
+    let d = dir("ignored");
     let (lm, p) = (landmarks(&d), poses(&d));
     let f = small_field(&d, "gp:30");
     let out = d.path("o.csv");
@@ -898,7 +865,7 @@ fn regression_options_silently_ignored() {
 
 #[test]
 fn regression_implausible_parameters_accepted() {
-    let d = Dir::new("implausible");
+    let d = dir("implausible");
     let (lm, p) = (landmarks(&d), poses(&d));
     let out = d.path("o.csv");
     let eval = |extra: &[&str], needles: &[&str]| {
@@ -948,7 +915,7 @@ fn regression_implausible_parameters_accepted() {
 /// that kind, and the message names the file.
 #[test]
 fn every_shipped_malformed_input_is_refused_cleanly() {
-    let d = Dir::new("malformed");
+    let d = dir("malformed");
     let (lm, p) = (landmarks(&d), poses(&d));
     let out = d.path("o.out");
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/malformed");

@@ -160,13 +160,8 @@ impl<S: FactorScalar> Field<S> {
 
     /// Loads from `path`, streaming (one copy of the factors in memory).
     pub fn load(path: &Path) -> Result<Self> {
-        let p = path.display().to_string();
-        let f = std::fs::File::open(path).map_err(|e| FifError::Io {
-            path: p.clone(),
-            why: e.to_string(),
-        })?;
-        let len = f.metadata().ok().map(|m| m.len());
-        Self::read_from(BufReader::with_capacity(1 << 20, f), len, &p)
+        let (f, len, p) = open_input(path)?;
+        Self::read_from(f, len, &p)
     }
 
     /// Reads and validates a field file from `input`; `len` is its total length when known.
@@ -237,13 +232,7 @@ impl<S: FactorScalar> Field<S> {
 /// Reads magic, version and header, validating the header (not yet the checksum, which follows
 /// the factors).
 fn read_header<R: Read>(r: &mut Hashing<R>, len: Option<u64>, path: &str) -> Result<FieldHeader> {
-    let mut fixed = [0u8; 16];
-    r.read_hashed(&mut fixed)
-        .map_err(|_| file_err(path, "not a fif field file (too short for its magic bytes)"))?;
-    if &fixed[..8] != FIELD_FILE_MAGIC {
-        return Err(file_err(path, "not a fif field file (bad magic bytes)"));
-    }
-    let version = u32::from_le_bytes([fixed[8], fixed[9], fixed[10], fixed[11]]);
+    let (version, json) = read_preamble(r, len, path, FIELD_FILE_MAGIC, "fif field")?;
     if version == 1 {
         return Err(file_err(
             path,
@@ -258,16 +247,7 @@ fn read_header<R: Read>(r: &mut Hashing<R>, len: Option<u64>, path: &str) -> Res
             ),
         ));
     }
-    let hlen = u32::from_le_bytes([fixed[12], fixed[13], fixed[14], fixed[15]]) as usize;
-    if hlen > MAX_HEADER_BYTES || len.is_some_and(|l| (hlen as u64) + 24 > l) {
-        return Err(file_err(
-            path,
-            format!("header length {hlen} is impossible for this file"),
-        ));
-    }
-    let mut json = vec![0u8; hlen];
-    r.read_hashed(&mut json)
-        .map_err(|_| file_err(path, "truncated header"))?;
+    let hlen = json.len();
     let header: FieldHeader =
         serde_json::from_slice(&json).map_err(|e| file_err(path, format!("bad header: {e}")))?;
     let width = match header.precision.as_str() {
@@ -316,13 +296,58 @@ fn read_header<R: Read>(r: &mut Hashing<R>, len: Option<u64>, path: &str) -> Res
 /// Reads and validates the header of the field file at `path` (the factors are not read; the
 /// checksum is checked only by a full load).
 pub fn read_field_header(path: &Path) -> Result<FieldHeader> {
+    let (f, len, p) = open_input(path)?;
+    read_header(&mut Hashing::new(f), len, &p)
+}
+
+/// Opens a file for a streaming read: the buffered reader, its length when known, and its name
+/// for messages.
+pub(crate) fn open_input(path: &Path) -> Result<(BufReader<std::fs::File>, Option<u64>, String)> {
     let p = path.display().to_string();
     let f = std::fs::File::open(path).map_err(|e| FifError::Io {
         path: p.clone(),
         why: e.to_string(),
     })?;
     let len = f.metadata().ok().map(|m| m.len());
-    read_header(&mut Hashing::new(BufReader::new(f)), len, &p)
+    Ok((BufReader::with_capacity(1 << 20, f), len, p))
+}
+
+/// Reads the 16-byte preamble of a file of the field family (`magic`, `u32` version, `u32`
+/// header length) and then the JSON header bytes; returns the version and the header bytes. The
+/// header length is checked against the file length (`len`) and [`MAX_HEADER_BYTES`]; what a
+/// version means is the caller's to check.
+pub(crate) fn read_preamble<R: Read>(
+    r: &mut Hashing<R>,
+    len: Option<u64>,
+    path: &str,
+    magic: &[u8; 8],
+    what: &str,
+) -> Result<(u32, Vec<u8>)> {
+    let mut fixed = [0u8; 16];
+    r.read_hashed(&mut fixed).map_err(|_| {
+        file_err(
+            path,
+            format!("not a {what} file (too short for its magic bytes)"),
+        )
+    })?;
+    if &fixed[..8] != magic {
+        return Err(file_err(
+            path,
+            format!("not a {what} file (bad magic bytes)"),
+        ));
+    }
+    let version = u32::from_le_bytes([fixed[8], fixed[9], fixed[10], fixed[11]]);
+    let hlen = u32::from_le_bytes([fixed[12], fixed[13], fixed[14], fixed[15]]) as usize;
+    if hlen > MAX_HEADER_BYTES || len.is_some_and(|l| (hlen as u64) + 24 > l) {
+        return Err(file_err(
+            path,
+            format!("header length {hlen} is impossible for this file"),
+        ));
+    }
+    let mut json = vec![0u8; hlen];
+    r.read_hashed(&mut json)
+        .map_err(|_| file_err(path, "truncated header"))?;
+    Ok((version, json))
 }
 
 /// A field of either precision, as read from a file.

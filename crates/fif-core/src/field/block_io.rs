@@ -6,7 +6,7 @@
 //! nothing: sizes are checked against the model and the file length, keys must be unique and
 //! ascending, every number finite.
 
-use std::io::{BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -15,7 +15,7 @@ use super::{BlockField, BlockKey, FactorScalar};
 use crate::atomic::AtomicFile;
 use crate::error::{FifError, Result};
 use crate::factor::FactorKind;
-use crate::io::{Hashing, file_err};
+use crate::io::{Hashing, file_err, open_input, read_preamble};
 use crate::visibility::VisibilityModel;
 use crate::{Point3, Vector3};
 
@@ -105,30 +105,15 @@ impl<S: FactorScalar> BlockField<S> {
 
     /// Loads and validates a block field file written by [`BlockField::save`].
     pub fn load(path: &Path) -> Result<Self> {
-        let p = path.display().to_string();
-        let f = std::fs::File::open(path).map_err(|e| FifError::Io {
-            path: p.clone(),
-            why: e.to_string(),
-        })?;
-        let len = f.metadata().ok().map(|m| m.len());
-        Self::read_from(BufReader::new(f), len, &p)
+        let (f, len, p) = open_input(path)?;
+        Self::read_from(f, len, &p)
     }
 
     /// Reads and validates a block field file from `input` (`len`: its length when known).
     pub fn read_from<R: Read>(input: R, len: Option<u64>, path: &str) -> Result<Self> {
         let mut r = Hashing::new(input);
         let short = |what: &str| file_err(path, format!("truncated {what}"));
-        let mut fixed = [0u8; 16];
-        r.read_hashed(&mut fixed).map_err(|_| {
-            file_err(
-                path,
-                "not a block field file (too short for its magic bytes)",
-            )
-        })?;
-        if &fixed[..8] != BLOCK_FILE_MAGIC {
-            return Err(file_err(path, "not a block field file (bad magic bytes)"));
-        }
-        let version = u32::from_le_bytes([fixed[8], fixed[9], fixed[10], fixed[11]]);
+        let (version, json) = read_preamble(&mut r, len, path, BLOCK_FILE_MAGIC, "block field")?;
         if version != BLOCK_FILE_VERSION {
             return Err(file_err(
                 path,
@@ -137,15 +122,7 @@ impl<S: FactorScalar> BlockField<S> {
                 ),
             ));
         }
-        let hlen = u32::from_le_bytes([fixed[12], fixed[13], fixed[14], fixed[15]]) as usize;
-        if hlen > crate::io::MAX_HEADER_BYTES || len.is_some_and(|l| hlen as u64 + 24 > l) {
-            return Err(file_err(
-                path,
-                format!("header length {hlen} is impossible for this file"),
-            ));
-        }
-        let mut json = vec![0u8; hlen];
-        r.read_hashed(&mut json).map_err(|_| short("header"))?;
+        let hlen = json.len();
         let h: BlockHeader = serde_json::from_slice(&json)
             .map_err(|e| file_err(path, format!("bad header: {e}")))?;
         if h.precision != S::NAME {
