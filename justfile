@@ -98,7 +98,8 @@ reproduce *ARGS: setup
     cargo build --release --workspace --bins
     cargo run --release -p fif-experiments --bin reproduce -- {{ARGS}}
 
-# The CI-sized pipeline (under 15 minutes on 2 cores); overwrites results/ and figures/ with CI-sized output.
+# The CI-sized pipeline (under 15 minutes on 2 cores). The simulation stages and the results page write
+# under out/quick/; the planning stages (map_warehouse, rrt, trajopt, plan_eval) still overwrite results/ and figures/.
 reproduce-quick *ARGS: setup
     cargo build --release --workspace --bins
     cargo run --release -p fif-experiments --bin reproduce -- --quick {{ARGS}}
