@@ -333,7 +333,7 @@ macro_rules! with_query {
 impl Field {
     /// Builds a field (see the `fif` package docs for the arguments).
     #[staticmethod]
-    #[pyo3(signature = (landmarks, model, box_min, box_max, res, camera=None, gp_params=None, view_dirs=None, view_cone_deg=60.0, range=(0.0, f64::INFINITY), sigma=1.0, f32=false, threads=None, memory_budget=None))]
+    #[pyo3(signature = (landmarks, model, box_min, box_max, res, camera=None, gp_params=None, view_dirs=None, view_cone_deg=60.0, range=(0.0, f64::INFINITY), sigma=1.0, f32=false, threads=None, memory_budget=None, progress=false))]
     fn build(
         py: Python<'_>,
         landmarks: PyReadonlyArray2<'_, f64>,
@@ -350,6 +350,7 @@ impl Field {
         f32: bool,
         threads: Option<usize>,
         memory_budget: Option<usize>,
+        progress: bool,
     ) -> PyResult<Self> {
         let spec: ModelSpec = model.parse().map_err(to_py)?;
         let camera = camera.map_or_else(PinholeCamera::default, |c| c.inner);
@@ -372,9 +373,16 @@ impl Field {
             .num_threads(threads.unwrap_or(0))
             .build()
             .map_err(|e| value_error(format!("threads: {e}")))?;
+        // Progress on stderr: lattice points done, now and then (from the worker threads).
+        let report = |done: usize, total: usize| {
+            eprint!("\rfif: building {done}/{total} lattice points");
+            if done == total {
+                eprintln!();
+            }
+        };
         let opts = || BuildOptions {
             sigma: Some(sigma),
-            progress: None,
+            progress: progress.then_some(&report as &(dyn Fn(usize, usize) + Sync)),
             memory_budget,
         };
         let inner = py

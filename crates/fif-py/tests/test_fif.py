@@ -112,6 +112,14 @@ def test_gradients_match_central_differences(landmarks, poses, metric):
     np.testing.assert_allclose(v, field.metric(poses[:8], metric), rtol=1e-12)
 
 
+def test_progress_is_reported_on_stderr(landmarks, poses, capfd):
+    quiet = fif.Field.build(landmarks, "quad:0.5", **BOX)
+    loud = fif.Field.build(landmarks, "quad:0.5", progress=True, **BOX)
+    err = capfd.readouterr().err
+    assert "building 729/729 lattice points" in err
+    np.testing.assert_array_equal(quiet.fim(poses), loud.fim(poses))
+
+
 def test_matrices_and_quaternions_give_the_same_answers(landmarks, poses):
     field = fif.Field.build(landmarks, "quad:0.5", **BOX)
     np.testing.assert_allclose(field.fim(to_matrices(poses)), field.fim(poses), rtol=1e-12, atol=1e-12)

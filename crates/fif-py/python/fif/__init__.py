@@ -131,6 +131,7 @@ class Field(_Map):
         f32=False,
         threads=None,
         memory_budget=None,
+        progress=False,
     ):
         """Builds a field from ``(N, 3)`` landmarks.
 
@@ -141,7 +142,8 @@ class Field(_Map):
         N_s). ``view_dirs`` (``(N, 3)``, landmark towards the cameras that saw it) admits a landmark
         only within ``view_cone_deg`` of it; ``range = (min, max)`` admits by distance.
         ``threads``: worker threads (default: all cores). ``memory_budget``: most bytes of factor
-        storage (refused above it, before allocation).
+        storage (refused above it, before allocation). ``progress``: report lattice points done on
+        stderr.
         """
         lm = _points(landmarks, "landmarks")
         dirs = None if view_dirs is None else _points(view_dirs, "view_dirs")
@@ -160,6 +162,7 @@ class Field(_Map):
             bool(f32),
             threads,
             memory_budget,
+            bool(progress),
         )
         return cls(inner)
 

@@ -70,6 +70,7 @@ class Field(_Map):
         f32: bool = False,
         threads: Optional[int] = None,
         memory_budget: Optional[int] = None,
+        progress: bool = False,
     ) -> Field: ...
     @classmethod
     def load(cls, path: Union[str, PathLike]) -> Field: ...
