@@ -23,7 +23,10 @@ pub use error::{ColmapError, Result};
 pub use landmarks::{ColmapLandmark, LandmarkFilter, write_landmarks_csv};
 pub use mapping::{MappingConfig, SfmModel, exploration_poses, map_from_known_poses};
 pub use python::{Bridge, PythonEnv};
-pub use register::{Registration, RegistrationOptions, localize_views, pose_error};
+pub use register::{
+    Matcher, Registration, RegistrationOptions, Rejection, localize_views, pose_error,
+    register_images,
+};
 
 /// Opens the bridge with the located venv (seeded; COLMAP's log silenced).
 pub fn open(seed: u64) -> Result<Bridge> {

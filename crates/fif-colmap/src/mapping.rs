@@ -15,6 +15,10 @@ use crate::landmarks::ColmapLandmark;
 use crate::python::Bridge;
 use crate::{cam_from_world_rows, content_key, render_views};
 
+/// Changes whenever the bridge maps differently for the same inputs (part of the cache key): 2 =
+/// reseeded, every stage on `threads` threads, the observation bank `tracks.npz` written.
+const MAPPING_VERSION: &str = "fif-colmap-mapping-2";
+
 /// How mapping views are chosen and matched.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -39,7 +43,10 @@ pub struct MappingConfig {
     pub pair_max_angle_deg: f64,
     /// SIFT features per image.
     pub max_features: usize,
-    /// Threads for extraction and matching (1 gives identical reruns).
+    /// Threads for extraction, matching and triangulation. 1 (the default) gives identical
+    /// reruns, bit for bit; with more, COLMAP's thread-local random state and the order in
+    /// which threads finish change the model from run to run (a reviewer saw 17,308 vs 17,363
+    /// warehouse points on two runs with 2 threads).
     pub threads: usize,
 }
 
@@ -57,7 +64,7 @@ impl Default for MappingConfig {
             pair_max_distance: 8.0,
             pair_max_angle_deg: 70.0,
             max_features: 4096,
-            threads: 2,
+            threads: 1,
         }
     }
 }
@@ -77,7 +84,7 @@ impl MappingConfig {
             pair_max_distance: 4.0,
             pair_max_angle_deg: 75.0,
             max_features: 4096,
-            threads: 2,
+            threads: 1,
         }
     }
 }
@@ -234,6 +241,7 @@ pub fn map_from_known_poses(
     let cfg_json = serde_json::to_string(cfg).unwrap_or_default();
     let rows: Vec<Vec<f64>> = poses.iter().map(cam_from_world_rows).collect();
     let key = content_key(&[
+        MAPPING_VERSION.as_bytes(),
         scene_label.as_bytes(),
         cfg_json.as_bytes(),
         format!("{rows:?}{camera:?}").as_bytes(),

@@ -1,14 +1,39 @@
 //! Registration: localize rendered query views against a mapped model and measure the pose
 //! error against the known pose (the paper's localization evaluation, Sec. VI-B).
 //!
-//! Matching uses one descriptor per 3D point (the medoid of its track), nearest neighbour by
-//! descriptor angle with a ratio test and a mutual check, vectorised in numpy (the per-image
-//! pycolmap matcher rebuilds its index and costs ~0.6 s per view). The pose comes from
-//! COLMAP's LO-RANSAC absolute pose with refinement, and counts only with at least
-//! `min_inliers` inliers and an inlier ratio of at least `min_inlier_ratio` (COLMAP's mapper
-//! defaults; below that the estimator "succeeds" on garbage).
+//! Three matchers build the 2D-3D correspondences ([`Matcher`]):
+//! - [`Matcher::Tracks`]: every observation's descriptor of every 3D point (the model's tracks),
+//!   nearest neighbour by descriptor angle, a ratio test against the nearest descriptor of a
+//!   *different* point (a second view of the same point is no confuser), the maximum angle,
+//!   and a point-level mutual check (one query keypoint per point).
+//! - [`Matcher::Colmap`]: COLMAP's own route, as in the authors' evaluation: COLMAP's SIFT
+//!   matching of the query against the mapping images, two-view geometric verification per
+//!   pair, and the verified matches to triangulated keypoints as 2D-3D correspondences.
+//! - [`Matcher::Medoid`]: one descriptor per 3D point (the medoid of its track), ratio test and
+//!   mutual check (the former matcher; it loses the correspondences whose descriptor is far
+//!   from the medoid and fails views that the other two register).
+//!
+//! All are vectorised in numpy or run in COLMAP (the per-image pycolmap matcher rebuilds its
+//! index and costs ~0.6 s per view). With [`RegistrationOptions::frustum_prior`] the candidates
+//! are the points (or, for `colmap`, the mapping images) in the frustum of the pose the view
+//! claims (its ground truth in the evaluation); without it, all of them. The pose comes from
+//! COLMAP's LO-RANSAC absolute pose with refinement at `max_error_px` and fixed intrinsics,
+//! and counts only with at least `min_inliers` inliers and an inlier ratio of at least
+//! `min_inlier_ratio` (below that the estimator "succeeds" on garbage); [`Rejection`] says
+//! which rule rejected a view.
+//!
+//! **Where 30 / 0.25 come from.** They are the defaults of COLMAP's incremental mapper for
+//! registering a new image (`IncrementalMapper::Options` in `src/colmap/sfm/incremental_mapper.h`:
+//! `abs_pose_min_num_inliers = 30`, `abs_pose_min_inlier_ratio = 0.25`), and there they go with
+//! `abs_pose_max_error = 12.0` px, not 4 px (pycolmap 4.2.1:
+//! `IncrementalPipelineOptions().mapper.abs_pose_max_error == 12.0`, and
+//! `AbsolutePoseEstimationOptions().ransac.max_error == 12.0`). The authors' evaluation used
+//! 4 px with the mapper's 30 / 0.25; at 4 px fewer correspondences count as inliers, so the
+//! same floor rejects more views than it does inside COLMAP's mapper. We keep the authors'
+//! 4 px / 30 / 0.25 and report the failure rates at 25 / 30 / 35 inliers as a sensitivity.
 
 use std::path::Path;
+use std::time::Instant;
 
 use fif_core::{PinholeCamera, Pose};
 use fif_scene::Scene;
@@ -17,15 +42,56 @@ use serde::{Deserialize, Serialize};
 use crate::error::{ColmapError, Result, io_err};
 use crate::mapping::SfmModel;
 use crate::python::Bridge;
-use crate::{pose_from_cam_from_world, render_views};
+use crate::{cam_from_world_rows, pose_from_cam_from_world, render_views};
+
+/// How query descriptors are matched to the model's 3D points (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Matcher {
+    /// One medoid descriptor per 3D point (the former matcher).
+    Medoid,
+    /// Every observation's descriptor, ratio test against the nearest other point.
+    #[default]
+    Tracks,
+    /// COLMAP's matching and two-view verification against the mapping images.
+    Colmap,
+}
+
+impl Matcher {
+    /// All matchers, in a fixed order.
+    pub const ALL: [Matcher; 3] = [Matcher::Medoid, Matcher::Tracks, Matcher::Colmap];
+
+    /// Its name (`medoid`, `tracks`, `colmap`), as in configs and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Matcher::Medoid => "medoid",
+            Matcher::Tracks => "tracks",
+            Matcher::Colmap => "colmap",
+        }
+    }
+
+    /// The matcher named `name`.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
 
 /// Matching and acceptance parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RegistrationOptions {
-    /// Lowe ratio on descriptor angles.
+    /// The 2D-3D matcher.
+    pub matcher: Matcher,
+    /// Match only against what the frustum of the view's claimed pose contains: the points
+    /// projecting into it (10 % margin) for `medoid` / `tracks`, the mapping images sharing at
+    /// least 10 of its points for `colmap`. Without it: all points / all mapping images (the
+    /// authors' exhaustive matching; slow for `colmap`).
+    pub frustum_prior: bool,
+    /// At most this many mapping images per query for `colmap` (those sharing the most points).
+    pub max_model_images: usize,
+    /// Lowe ratio on descriptor angles (`medoid`, `tracks`; `colmap` uses COLMAP's 0.8).
     pub ratio: f64,
-    /// Largest descriptor angle (rad; COLMAP's `max_distance`).
+    /// Largest descriptor angle (rad; COLMAP's `max_distance`; `colmap` uses COLMAP's 0.7).
     pub max_distance: f64,
     /// RANSAC reprojection threshold (px).
     pub max_error_px: f64,
@@ -42,9 +108,13 @@ pub struct RegistrationOptions {
 }
 
 impl Default for RegistrationOptions {
-    /// The authors' evaluation: ratio 0.8, max distance 0.7, 4 px, 30 inliers, ratio 0.25.
+    /// The authors' evaluation: ratio 0.8, max distance 0.7, 4 px, 30 inliers, ratio 0.25; the
+    /// `tracks` matcher in the frustum of the claimed pose.
     fn default() -> Self {
         Self {
+            matcher: Matcher::default(),
+            frustum_prior: true,
+            max_model_images: 40,
             ratio: 0.8,
             max_distance: 0.7,
             max_error_px: 4.0,
@@ -57,25 +127,77 @@ impl Default for RegistrationOptions {
     }
 }
 
+/// Which acceptance rule rejected a view (the first that applies, in this order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rejection {
+    /// Accepted.
+    None,
+    /// RANSAC returned no pose (or there were fewer than 4 matches).
+    NoPose,
+    /// Fewer than `min_inliers` inliers.
+    MinInliers,
+    /// An inlier ratio below `min_inlier_ratio`.
+    MinRatio,
+}
+
+impl Rejection {
+    /// The rule that rejects an estimate (`has_pose`) with `inliers` and `ratio`.
+    pub fn classify(
+        has_pose: bool,
+        inliers: usize,
+        ratio: f64,
+        min_inliers: usize,
+        min_inlier_ratio: f64,
+    ) -> Self {
+        if !has_pose {
+            Rejection::NoPose
+        } else if inliers < min_inliers {
+            Rejection::MinInliers
+        } else if !(ratio >= min_inlier_ratio) {
+            Rejection::MinRatio
+        } else {
+            Rejection::None
+        }
+    }
+
+    /// Its name (`none`, `no-pose`, `min-inliers`, `min-ratio`), as in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Rejection::None => "none",
+            Rejection::NoPose => "no-pose",
+            Rejection::MinInliers => "min-inliers",
+            Rejection::MinRatio => "min-ratio",
+        }
+    }
+}
+
 /// The outcome for one query view.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Registration {
-    /// Registered by the acceptance rule.
+    /// Registered by the acceptance rule (`rejected_by == Rejection::None`).
     pub registered: bool,
+    /// Which rule rejected it ([`Rejection::None`] when registered).
+    pub rejected_by: Rejection,
     /// SIFT features found.
     pub num_features: usize,
-    /// Matches to the model.
+    /// 2D-3D matches (correspondences given to RANSAC).
     pub num_matches: usize,
     /// RANSAC inliers (0 when it failed).
     pub num_inliers: usize,
     /// Inliers / matches.
     pub inlier_ratio: f64,
+    /// Mapping images matched against (`colmap`; 0 for the other matchers).
+    pub num_model_images: usize,
     /// The estimated `T_wc`, when RANSAC returned one (also for rejected estimates).
     pub estimate: Option<Pose>,
     /// `|t_gt - t_est|` (m), `NaN` without an estimate.
     pub position_error_m: f64,
     /// `acos((tr(R_gt^T R_est) - 1) / 2)` (deg), `NaN` without an estimate.
     pub rotation_error_deg: f64,
+    /// Wall time of its bridge call divided by the views in it (s): extraction, matching and
+    /// the pose.
+    pub seconds: f64,
 }
 
 impl Registration {
@@ -84,6 +206,35 @@ impl Registration {
     pub fn is_failure(&self, max_position_m: f64, max_rotation_deg: f64) -> bool {
         is_failure(
             self.registered,
+            self.position_error_m,
+            self.rotation_error_deg,
+            max_position_m,
+            max_rotation_deg,
+        )
+    }
+
+    /// The rule that would reject this view with other acceptance thresholds (the estimate is
+    /// the same; only the acceptance changes): for sensitivity tables.
+    pub fn rejection_at(&self, min_inliers: usize, min_inlier_ratio: f64) -> Rejection {
+        Rejection::classify(
+            self.estimate.is_some(),
+            self.num_inliers,
+            self.inlier_ratio,
+            min_inliers,
+            min_inlier_ratio,
+        )
+    }
+
+    /// [`Registration::is_failure`] with other acceptance thresholds.
+    pub fn is_failure_at(
+        &self,
+        min_inliers: usize,
+        min_inlier_ratio: f64,
+        max_position_m: f64,
+        max_rotation_deg: f64,
+    ) -> bool {
+        is_failure(
+            self.rejection_at(min_inliers, min_inlier_ratio) == Rejection::None,
             self.position_error_m,
             self.rotation_error_deg,
             max_position_m,
@@ -122,11 +273,14 @@ struct RawRegistration {
     num_matches: usize,
     num_inliers: usize,
     inlier_ratio: f64,
-    registered: bool,
     cam_from_world: Option<Vec<f64>>,
+    #[serde(default)]
+    num_model_images: usize,
 }
 
-/// Registers the image files `images` (ground truth `truth`) against `model`.
+/// Registers the image files `images` against `model`. `truth` are the poses the views claim:
+/// their errors are measured against them, and with [`RegistrationOptions::frustum_prior`] they
+/// choose the candidates to match against.
 pub fn register_images(
     bridge: &Bridge,
     model: &SfmModel,
@@ -144,27 +298,36 @@ pub fn register_images(
         });
     }
     let cam = crate::bridge_camera(camera);
+    let opts_json = serde_json::json!({
+        "matcher": opts.matcher.name(),
+        "frustum_prior": opts.frustum_prior,
+        "max_model_images": opts.max_model_images,
+        "ratio": opts.ratio,
+        "max_distance": opts.max_distance,
+        "max_error_px": opts.max_error_px,
+        "threads": opts.threads,
+        "max_features": opts.max_features,
+    })
+    .to_string();
     let mut out = Vec::with_capacity(images.len());
     for (chunk, gts) in images
         .chunks(opts.batch.max(1))
         .zip(truth.chunks(opts.batch.max(1)))
     {
+        let priors: Vec<Vec<f64>> = gts.iter().map(cam_from_world_rows).collect();
+        let t0 = Instant::now();
         let raw: Vec<RawRegistration> = bridge.call_json(
             "registration",
-            "register",
+            "register_views",
             (
                 model.dir.display().to_string(),
                 chunk.to_vec(),
                 cam.to_vec(),
-                opts.threads,
-                opts.max_features,
-                opts.ratio,
-                opts.max_distance,
-                opts.max_error_px,
-                opts.min_inliers,
-                opts.min_inlier_ratio,
+                opts_json.clone(),
+                priors,
             ),
         )?;
+        let seconds = t0.elapsed().as_secs_f64() / chunk.len().max(1) as f64;
         if raw.len() != chunk.len() {
             return Err(ColmapError::Python {
                 step: "registration".into(),
@@ -179,15 +342,25 @@ pub fn register_images(
             let (position_error_m, rotation_error_deg) = estimate
                 .as_ref()
                 .map_or((f64::NAN, f64::NAN), |e| pose_error(gt, e));
+            let rejected_by = Rejection::classify(
+                estimate.is_some(),
+                r.num_inliers,
+                r.inlier_ratio,
+                opts.min_inliers,
+                opts.min_inlier_ratio,
+            );
             out.push(Registration {
-                registered: r.registered && estimate.is_some(),
+                registered: rejected_by == Rejection::None,
+                rejected_by,
                 num_features: r.num_features,
                 num_matches: r.num_matches,
                 num_inliers: r.num_inliers,
                 inlier_ratio: r.inlier_ratio,
+                num_model_images: r.num_model_images,
                 estimate,
                 position_error_m,
                 rotation_error_deg,
+                seconds,
             });
         }
         progress(out.len(), images.len());
@@ -216,6 +389,7 @@ pub fn localize_views(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use fif_core::Vector3;
@@ -235,13 +409,20 @@ mod tests {
     fn failures_are_counted_by_the_papers_rule() {
         let mk = |registered, dt: f64, dr: f64| Registration {
             registered,
+            rejected_by: if registered {
+                Rejection::None
+            } else {
+                Rejection::NoPose
+            },
             num_features: 0,
             num_matches: 0,
             num_inliers: 0,
             inlier_ratio: 0.0,
+            num_model_images: 0,
             estimate: None,
             position_error_m: dt,
             rotation_error_deg: dr,
+            seconds: 0.0,
         };
         let cases = [
             (mk(true, 0.1, 1.0), false),
@@ -254,5 +435,66 @@ mod tests {
         for (r, fail) in cases {
             assert_eq!(r.is_failure(0.5, 10.0), fail, "{r:?}");
         }
+    }
+
+    #[test]
+    fn the_first_failing_acceptance_rule_is_named() {
+        use Rejection::*;
+        let c = |pose, n, r| Rejection::classify(pose, n, r, 30, 0.25);
+        assert_eq!(c(false, 500, 0.9), NoPose);
+        assert_eq!(c(true, 29, 0.9), MinInliers);
+        assert_eq!(c(true, 29, 0.1), MinInliers);
+        assert_eq!(c(true, 30, 0.2499), MinRatio);
+        assert_eq!(c(true, 30, f64::NAN), MinRatio);
+        assert_eq!(c(true, 30, 0.25), None);
+        let names: Vec<_> = [None, NoPose, MinInliers, MinRatio]
+            .iter()
+            .map(|r| r.name())
+            .collect();
+        assert_eq!(names, ["none", "no-pose", "min-inliers", "min-ratio"]);
+    }
+
+    #[test]
+    fn sensitivity_rechecks_the_same_estimate_at_other_floors() {
+        let r = Registration {
+            registered: false,
+            rejected_by: Rejection::MinInliers,
+            num_features: 900,
+            num_matches: 80,
+            num_inliers: 27,
+            inlier_ratio: 27.0 / 80.0,
+            num_model_images: 0,
+            estimate: Some(Pose::from_translation(Vector3::new(0.01, 0.0, 0.0))),
+            position_error_m: 0.01,
+            rotation_error_deg: 0.1,
+            seconds: 0.0,
+        };
+        assert!(!r.is_failure_at(25, 0.25, 0.5, 10.0));
+        assert!(r.is_failure_at(30, 0.25, 0.5, 10.0));
+        assert!(r.is_failure_at(25, 0.4, 0.5, 10.0));
+        assert_eq!(r.rejection_at(25, 0.4), Rejection::MinRatio);
+        // An accepted but wrong pose fails by the error rule.
+        let far = Registration {
+            position_error_m: 1.0,
+            ..r.clone()
+        };
+        assert!(far.is_failure_at(25, 0.25, 0.5, 10.0));
+    }
+
+    #[test]
+    fn matcher_names_round_trip_and_options_read_old_configs() {
+        for m in Matcher::ALL {
+            assert_eq!(Matcher::parse(m.name()), Some(m));
+            let json = serde_json::to_string(&m).unwrap();
+            assert_eq!(json, format!("\"{}\"", m.name()));
+        }
+        assert_eq!(Matcher::parse("exhaustive"), Option::None);
+        // A config written before `matcher` existed still reads, with the defaults.
+        let old = r#"{"ratio":0.8,"max_distance":0.7,"max_error_px":4.0,"min_inliers":30,
+            "min_inlier_ratio":0.25,"max_features":4096,"threads":2,"batch":16}"#;
+        let o: RegistrationOptions = serde_json::from_str(old).unwrap();
+        assert_eq!(o, RegistrationOptions::default());
+        let medoid: RegistrationOptions = serde_json::from_str(r#"{"matcher":"medoid"}"#).unwrap();
+        assert_eq!(medoid.matcher, Matcher::Medoid);
     }
 }

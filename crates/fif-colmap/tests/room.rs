@@ -1,5 +1,7 @@
 //! The bridge end to end on the small room: mapping from known poses, landmark accuracy against
-//! the true surfaces, registration of new views, and a clean failure on a plain wall.
+//! the true surfaces, bit-for-bit identical remapping, registration of new views with each of
+//! the three matchers, a clean failure on a plain wall, and the error rule: views rendered 1 m
+//! or 15 deg off their claimed pose, and views of other scenes, fail.
 //! Skipped (with the reason printed) only when no venv exists; `.ci/run` makes one.
 #![allow(clippy::unwrap_used)]
 
@@ -7,10 +9,11 @@ use std::sync::OnceLock;
 
 use fif_colmap::mapping::heading_pose;
 use fif_colmap::{
-    Bridge, ColmapError, LandmarkFilter, MappingConfig, PythonEnv, RegistrationOptions, SfmModel,
-    exploration_poses, localize_views, map_from_known_poses,
+    Bridge, ColmapError, LandmarkFilter, MappingConfig, Matcher, PythonEnv, Registration,
+    RegistrationOptions, Rejection, SfmModel, exploration_poses, localize_views,
+    map_from_known_poses, register_images, render_views,
 };
-use fif_core::{PinholeCamera, Vector3};
+use fif_core::{PinholeCamera, Pose, Vector3};
 use fif_scene::Scene;
 
 struct Mapped {
@@ -20,7 +23,26 @@ struct Mapped {
 }
 
 fn room_config() -> MappingConfig {
-    MappingConfig::room()
+    let cfg = MappingConfig::room();
+    assert_eq!(cfg.threads, 1, "the room is mapped with one thread (deterministic)");
+    cfg
+}
+
+fn map_room(bridge: &Bridge, scene: &Scene, dir: &std::path::Path) -> SfmModel {
+    let cfg = room_config();
+    let poses = exploration_poses(scene, &cfg).unwrap();
+    assert!(poses.len() >= 24, "{} mapping views", poses.len());
+    map_from_known_poses(
+        bridge,
+        scene,
+        "room-5",
+        &poses,
+        &PinholeCamera::default(),
+        &cfg,
+        dir,
+        &|_| {},
+    )
+    .unwrap()
 }
 
 fn mapped() -> Option<&'static Mapped> {
@@ -36,21 +58,8 @@ fn mapped() -> Option<&'static Mapped> {
         };
         let bridge = Bridge::open(env, 0, true).unwrap();
         let scene = Scene::room(5);
-        let cfg = room_config();
-        let poses = exploration_poses(&scene, &cfg).unwrap();
-        assert!(poses.len() >= 24, "{} mapping views", poses.len());
         let dir = fresh_dir("fif-colmap-room");
-        let model = map_from_known_poses(
-            &bridge,
-            &scene,
-            "room-5",
-            &poses,
-            &PinholeCamera::default(),
-            &cfg,
-            &dir,
-            &|_| {},
-        )
-        .unwrap();
+        let model = map_room(&bridge, &scene, &dir);
         Some(Mapped {
             bridge,
             model,
@@ -99,45 +108,233 @@ fn mapping_gives_hundreds_of_landmarks_on_the_true_surfaces() {
     assert!(r2 > 0 && r2 < n, "r2-a20 keeps {r2} of {n}");
 }
 
-#[test]
-fn new_views_register_within_centimetres_and_a_plain_wall_fails() {
-    let Some(m) = mapped() else { return };
-    let queries = vec![
+/// Query poses inside the room that see textured surfaces.
+fn good_queries() -> Vec<Pose> {
+    vec![
         heading_pose(Vector3::new(2.0, 2.0, 1.5), 0.4, -0.1),
         heading_pose(Vector3::new(3.9, 3.1, 1.2), 2.5, -0.2),
         heading_pose(Vector3::new(2.6, 1.8, 1.6), 4.2, 0.0),
-        // 0.5 m in front of the plain x = 6 wall, looking at it: nothing to match.
-        heading_pose(Vector3::new(5.5, 2.5, 1.5), 0.0, 0.0),
-    ];
-    let dir = fresh_dir("fif-colmap-room-queries");
-    let regs = localize_views(
-        &m.bridge,
-        &m.model,
-        &m.scene,
-        &queries,
-        &PinholeCamera::default(),
-        &RegistrationOptions::default(),
-        &dir,
-        &|_, _| {},
-    )
-    .unwrap();
-    for (k, r) in regs[..3].iter().enumerate() {
-        assert!(r.registered, "view {k}: {r:?}");
-        assert!(
-            r.position_error_m < 0.05,
-            "view {k}: {} m",
-            r.position_error_m
-        );
-        assert!(
-            r.rotation_error_deg < 1.0,
-            "view {k}: {} deg",
-            r.rotation_error_deg
-        );
-        assert!(!r.is_failure(0.5, 10.0));
+    ]
+}
+
+fn options(matcher: Matcher) -> RegistrationOptions {
+    RegistrationOptions {
+        matcher,
+        ..RegistrationOptions::default()
     }
-    let wall = &regs[3];
-    assert!(!wall.registered, "plain wall registered: {wall:?}");
-    assert!(wall.is_failure(0.5, 10.0));
+}
+
+/// Renders `render_at` in `scene` and registers the images as if taken at `claimed`.
+fn register_rendered(
+    bridge: &Bridge,
+    model: &SfmModel,
+    scene: &Scene,
+    render_at: &[Pose],
+    claimed: &[Pose],
+    opts: &RegistrationOptions,
+    name: &str,
+) -> Vec<Registration> {
+    let dir = fresh_dir(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let camera = PinholeCamera::default();
+    let names = render_views(scene, &camera, render_at, &dir, "q").unwrap();
+    let paths: Vec<String> = names
+        .iter()
+        .map(|n| dir.join(n).display().to_string())
+        .collect();
+    register_images(bridge, model, &paths, claimed, &camera, opts, &|_, _| {}).unwrap()
+}
+
+#[test]
+fn new_views_register_within_centimetres_with_every_matcher_and_a_plain_wall_fails() {
+    let Some(m) = mapped() else { return };
+    let mut queries = good_queries();
+    // 0.5 m in front of the plain x = 6 wall, looking at it: nothing to match.
+    queries.push(heading_pose(Vector3::new(5.5, 2.5, 1.5), 0.0, 0.0));
+    let mut inliers = Vec::new();
+    for matcher in Matcher::ALL {
+        let opts = options(matcher);
+        let dir = fresh_dir(&format!("fif-colmap-room-queries-{}", matcher.name()));
+        let regs = localize_views(
+            &m.bridge,
+            &m.model,
+            &m.scene,
+            &queries,
+            &PinholeCamera::default(),
+            &opts,
+            &dir,
+            &|_, _| {},
+        )
+        .unwrap();
+        let who = matcher.name();
+        for (k, r) in regs[..3].iter().enumerate() {
+            assert!(r.registered, "{who} view {k}: {r:?}");
+            assert_eq!(r.rejected_by, Rejection::None, "{who} view {k}");
+            assert!(r.num_inliers >= 100 && r.num_inliers <= r.num_matches);
+            assert!((r.inlier_ratio - r.num_inliers as f64 / r.num_matches as f64).abs() < 1e-12);
+            assert!(
+                r.position_error_m < 0.05,
+                "{who} view {k}: {} m",
+                r.position_error_m
+            );
+            assert!(
+                r.rotation_error_deg < 1.0,
+                "{who} view {k}: {} deg",
+                r.rotation_error_deg
+            );
+            assert!(!r.is_failure(0.5, 10.0));
+            assert!(r.seconds > 0.0);
+            if matcher == Matcher::Colmap {
+                assert!(r.num_model_images > 0 && r.num_model_images <= opts.max_model_images);
+            } else {
+                assert_eq!(r.num_model_images, 0);
+            }
+        }
+        let wall = &regs[3];
+        assert!(!wall.registered, "{who}: plain wall registered: {wall:?}");
+        assert_ne!(wall.rejected_by, Rejection::None);
+        assert_eq!(
+            wall.rejected_by,
+            Rejection::classify(
+                wall.estimate.is_some(),
+                wall.num_inliers,
+                wall.inlier_ratio,
+                opts.min_inliers,
+                opts.min_inlier_ratio
+            )
+        );
+        assert!(wall.is_failure(0.5, 10.0));
+        inliers.push(regs[..3].iter().map(|r| r.num_inliers).collect::<Vec<_>>());
+    }
+    // Every observation's descriptor finds at least the correspondences of the medoid bank.
+    for k in 0..3 {
+        assert!(
+            inliers[1][k] >= inliers[0][k],
+            "view {k}: tracks {} < medoid {} inliers",
+            inliers[1][k],
+            inliers[0][k]
+        );
+    }
+}
+
+#[test]
+fn views_rendered_1_m_or_15_deg_off_their_claimed_pose_fail_by_the_error_rule() {
+    let Some(m) = mapped() else { return };
+    let claimed = good_queries();
+    // 1 m sideways (along the camera's x axis), and 15 deg of yaw about the world's z axis.
+    let shifted: Vec<Pose> = claimed
+        .iter()
+        .map(|p| {
+            let x = p.rotation.matrix().column(0).into_owned();
+            p.with_translation(p.translation + x)
+        })
+        .collect();
+    let turned: Vec<Pose> = claimed
+        .iter()
+        .map(|p| p.rotated_left(Vector3::new(0.0, 0.0, 15f64.to_radians())))
+        .collect();
+    for matcher in Matcher::ALL {
+        let who = matcher.name();
+        for (label, rendered, offset_m, offset_deg) in
+            [("shifted", &shifted, 1.0, 0.0), ("turned", &turned, 0.0, 15.0)]
+        {
+            let regs = register_rendered(
+                &m.bridge,
+                &m.model,
+                &m.scene,
+                rendered,
+                &claimed,
+                &options(matcher),
+                &format!("fif-colmap-room-offset-{who}-{label}"),
+            );
+            for (k, r) in regs.iter().enumerate() {
+                assert!(r.is_failure(0.5, 10.0), "{who} {label} view {k}: {r:?}");
+                // It is the error rule that rejects it: the registration itself is accepted
+                // and finds where the view was really rendered.
+                assert!(r.registered, "{who} {label} view {k}: {r:?}");
+                let est = r.estimate.as_ref().unwrap();
+                let (dt, dr) = fif_colmap::pose_error(&rendered[k], est);
+                assert!(dt < 0.05 && dr < 1.0, "{who} {label} view {k}: {dt} m {dr} deg");
+                assert!((r.position_error_m - offset_m).abs() < 0.05, "{r:?}");
+                assert!((r.rotation_error_deg - offset_deg).abs() < 1.0, "{r:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn views_of_another_scene_fail() {
+    let Some(m) = mapped() else { return };
+    let claimed = good_queries();
+    // Another room (other boxes and textures), and the warehouse, seen from the same poses.
+    for (label, scene) in [("room-6", Scene::room(6)), ("warehouse", Scene::warehouse(0))] {
+        for matcher in Matcher::ALL {
+            let who = matcher.name();
+            let regs = register_rendered(
+                &m.bridge,
+                &m.model,
+                &scene,
+                &claimed,
+                &claimed,
+                &options(matcher),
+                &format!("fif-colmap-room-foreign-{label}-{who}"),
+            );
+            for (k, r) in regs.iter().enumerate() {
+                assert!(!r.registered, "{who}: a {label} view {k} registered: {r:?}");
+                assert!(r.is_failure(0.5, 10.0));
+                assert!(r.num_inliers < 30, "{who} {label} {k}: {r:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn remapping_gives_the_same_model_bit_for_bit_and_an_old_model_gets_its_tracks() {
+    let Some(m) = mapped() else { return };
+    let dir = fresh_dir("fif-colmap-room-rerun");
+    let again = map_room(&m.bridge, &m.scene, &dir);
+    assert_ne!(again.dir, m.model.dir, "the rerun must not come from the cache");
+    assert_eq!(again.key, m.model.key);
+    assert_eq!(again.num_verified_pairs, m.model.num_verified_pairs);
+    assert_eq!(again.landmarks.len(), m.model.landmarks.len());
+    let bits = |model: &SfmModel| -> Vec<u64> {
+        model
+            .landmarks
+            .iter()
+            .flat_map(|l| {
+                [
+                    l.position.x,
+                    l.position.y,
+                    l.position.z,
+                    l.view_dir.x,
+                    l.view_dir.y,
+                    l.view_dir.z,
+                    l.reprojection_error_px,
+                    l.max_angle_deg,
+                    l.track_length as f64,
+                ]
+            })
+            .map(f64::to_bits)
+            .collect()
+    };
+    assert!(bits(&again) == bits(&m.model), "the landmarks differ");
+    for f in ["points3D.bin", "images.bin", "cameras.bin"] {
+        let a = std::fs::read(m.model.dir.join("sparse").join(f)).unwrap();
+        let b = std::fs::read(dir.join("sparse").join(f)).unwrap();
+        assert!(a == b, "sparse/{f} differs");
+    }
+    // A model cached before `tracks.npz` existed gets it derived from its sparse model and
+    // database, and the `tracks` matcher then gives the same result as with the mapped file.
+    let views = &good_queries()[..1];
+    let opts = options(Matcher::Tracks);
+    let with_file = register_rendered(&m.bridge, &m.model, &m.scene, views, views, &opts, "q-file");
+    std::fs::remove_file(dir.join("tracks.npz")).unwrap();
+    let derived = register_rendered(&m.bridge, &again, &m.scene, views, views, &opts, "q-derived");
+    assert!(dir.join("tracks.npz").exists());
+    assert!(derived[0].registered, "{:?}", derived[0]);
+    assert_eq!(derived[0].num_matches, with_file[0].num_matches);
+    assert_eq!(derived[0].num_inliers, with_file[0].num_inliers);
+    assert_eq!(derived[0].estimate, with_file[0].estimate);
 }
 
 #[test]
