@@ -3,6 +3,23 @@
 Rust (crates/fif-colmap) loads this module into an embedded interpreter and passes plain
 lists, strings and numbers; every function returns a JSON string. Poses cross the boundary as
 row-major 3x4 ``cam_from_world`` matrices (x_cam = R x_world + t), COLMAP's convention.
+
+Registration (``register_views``) has three matchers: ``tracks`` (every observation's
+descriptor of every point, ratio test against the nearest descriptor of a different point),
+``colmap`` (COLMAP's matching and two-view verification against the mapping images, then the
+2D-3D correspondences of their triangulated keypoints) and ``medoid`` (one descriptor per
+point, the former bank). The pose is COLMAP's LO-RANSAC absolute pose with refinement and fixed
+intrinsics; the acceptance rule is applied by the Rust caller.
+
+The acceptance floor 30 inliers / inlier ratio 0.25 is COLMAP's incremental mapper's
+(``IncrementalMapper::Options`` in colmap's ``src/colmap/sfm/incremental_mapper.h``:
+``abs_pose_min_num_inliers = 30``, ``abs_pose_min_inlier_ratio = 0.25``), and there it comes
+with ``abs_pose_max_error = 12.0`` px; ``RegisterNextImage`` passes that 12 px to RANSAC as
+``max_error`` and the 0.25 as RANSAC's ``min_inlier_ratio``. In pycolmap 4.2.1
+``IncrementalPipelineOptions().mapper.abs_pose_max_error`` is 12.0 and
+``AbsolutePoseEstimationOptions().ransac.max_error`` is 12.0. The authors' evaluation (and ours)
+runs RANSAC at 4 px with the mapper's 30 / 0.25: a stricter combination than COLMAP's own,
+since fewer correspondences are inliers at 4 px.
 """
 
 import json

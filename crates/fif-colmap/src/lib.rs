@@ -7,6 +7,19 @@
 //!
 //! Set-up: `just setup` makes `.venv` with `pycolmap==4.2.1`; see [`python::PythonEnv`] for how
 //! it is found. A missing venv or pycolmap is one [`ColmapError`] line, never a panic.
+//!
+//! Registration protocol ([`register`]): the 2D-3D matcher is a field of
+//! [`RegistrationOptions`] ([`Matcher::Tracks`], the default: every observation's descriptor
+//! with a point-aware ratio test; [`Matcher::Colmap`]: COLMAP's matching and two-view
+//! verification against the mapping images; [`Matcher::Medoid`]: the former one-descriptor-
+//! per-point bank); every [`Registration`] reports its matches, inliers, inlier ratio and the
+//! rule that rejected it ([`Rejection`]). The acceptance floor 30 inliers / ratio 0.25 is COLMAP's
+//! incremental mapper's, where it comes with a 12 px RANSAC threshold (`abs_pose_max_error =
+//! 12.0`), not the 4 px of the authors' evaluation that we keep; see [`register`] and the
+//! comparison in `examples/registration_protocol.rs` (`results/registration/`).
+//!
+//! Determinism: mapping reseeds COLMAP and runs every stage on [`MappingConfig::threads`]
+//! threads (default 1, which makes a rerun identical bit for bit; tested on the room).
 
 pub mod error;
 pub mod landmarks;
