@@ -358,11 +358,17 @@ def _match_to_tracks(q, obs_unit, obs_point, num_points, ratio, max_distance):
     nq, m = len(qn), len(obs_unit)
     counts = np.bincount(obs_point, minlength=num_points)
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+
+    def runs(points):
+        """The observation indices of ``points`` (concatenated runs) and their owners."""
+        lens = counts[points]
+        owner = np.repeat(np.arange(len(points)), lens)
+        offs = np.arange(lens.sum()) - np.repeat(np.cumsum(lens) - lens, lens)
+        return np.repeat(starts[points], lens) + offs, owner
+
     s1 = np.empty(nq, dtype=np.float32)
     s2 = np.empty(nq, dtype=np.float32)
     p1 = np.empty(nq, dtype=np.int64)
-    col_best = np.full(m, -np.inf, dtype=np.float32)
-    col_arg = np.zeros(m, dtype=np.int64)
     chunk = max(1, (1 << 24) // max(m, 1))  # ~64 MB of similarities at a time
     for a in range(0, nq, chunk):
         b = min(nq, a + chunk)
@@ -371,32 +377,34 @@ def _match_to_tracks(q, obs_unit, obs_point, num_points, ratio, max_distance):
         j = sim.argmax(axis=1)
         s1[a:b] = sim[rows, j]
         p1[a:b] = obs_point[j]
-        cm = sim.max(axis=0)
-        better = cm > col_best
-        col_best[better] = cm[better]
-        col_arg[better] = sim.argmax(axis=0)[better] + a
-        # Mask every observation of each row's nearest point, then the row maximum is the
+        # Mask every observation of each row's nearest point; the row maximum is then the
         # nearest observation of another point.
-        lens = counts[p1[a:b]]
-        rr = np.repeat(rows, lens)
-        offs = np.arange(lens.sum()) - np.repeat(np.cumsum(lens) - lens, lens)
-        cc = np.repeat(starts[p1[a:b]], lens) + offs
-        sim[rr, cc] = -np.inf
+        cc, owner = runs(p1[a:b])
+        sim[rows[owner], cc] = -np.inf
         s2[a:b] = sim.max(axis=1)
-    # The point's best query: the query of its most similar observation.
-    nonempty = counts > 0
-    seg_max = np.full(num_points, -np.inf, dtype=np.float32)
-    seg_max[nonempty] = np.maximum.reduceat(col_best, starts[nonempty])
-    is_top = col_best == seg_max[obs_point]
-    # First observation in each point's run that attains the maximum.
-    idx = np.where(is_top)[0]
-    first = np.full(num_points, m, dtype=np.int64)
-    np.minimum.at(first, obs_point[idx], idx)
-    point_query = np.where(first < m, col_arg[np.minimum(first, m - 1)], -1)
     a1 = np.arccos(np.clip(s1, -1.0, 1.0))
     a2 = np.arccos(np.clip(s2, -1.0, 1.0))
+    passing = (a1 <= max_distance) & (a1 < ratio * np.maximum(a2, 1e-12))
+    if not passing.any():
+        return empty
+    # Mutual check, needed only for the points that some passing query names: each point's
+    # best query is the query nearest to any of its observations (rows of obs x queries, so
+    # that the arg-max runs along contiguous memory).
+    points = np.unique(p1[passing])
+    cc, owner = runs(points)
+    sub = obs_unit[cc] @ qn.T
+    best_q = sub.argmax(axis=1)
+    best_v = sub[np.arange(len(cc)), best_q]
+    top = np.full(len(points), -np.inf, dtype=np.float32)
+    np.maximum.at(top, owner, best_v)
+    # The first observation of each point that attains its maximum decides.
+    first = np.full(len(points), len(cc), dtype=np.int64)
+    hit = np.where(best_v == top[owner])[0]
+    np.minimum.at(first, owner[hit], hit)
+    point_query = np.full(num_points, -1, dtype=np.int64)
+    point_query[points] = best_q[first]
     qi = np.arange(nq)
-    ok = (a1 <= max_distance) & (a1 < ratio * np.maximum(a2, 1e-12)) & (point_query[p1] == qi)
+    ok = passing & (point_query[p1] == qi)
     return qi[ok], p1[ok]
 
 
@@ -436,10 +444,14 @@ def _estimate(pts2, pts3, camera, max_error_px):
     if res is None:
         return None
     m = np.asarray(res["cam_from_world"].matrix())
-    return [float(v) for v in m.reshape(-1)], int(res["num_inliers"])
+    mask = np.asarray(res["inlier_mask"], dtype=bool).reshape(-1)
+    return [float(v) for v in m.reshape(-1)], int(res["num_inliers"]), mask
 
 
-def _entry(num_features, num_matches, estimate, num_model_images=0):
+def _entry(num_features, num_matches, estimate, num_model_images=0, points=None):
+    """One view's result. ``points``: the 3D point of each correspondence, to count the
+    distinct points among the inliers (several keypoints, e.g. SIFT's second orientation at
+    the same spot, can match one point in the `colmap` route)."""
     entry = {
         "num_features": int(num_features),
         "num_matches": int(num_matches),
@@ -448,33 +460,17 @@ def _entry(num_features, num_matches, estimate, num_model_images=0):
         "cam_from_world": None,
         "num_model_images": int(num_model_images),
     }
+    entry["num_inlier_points"] = 0
     if estimate is not None:
-        rows, n_in = estimate
+        rows, n_in, mask = estimate
         entry["num_inliers"] = n_in
         entry["inlier_ratio"] = n_in / float(max(num_matches, 1))
         entry["cam_from_world"] = rows
+        if points is not None and len(mask) == len(points):
+            entry["num_inlier_points"] = int(len(np.unique(np.asarray(points)[mask])))
+        else:
+            entry["num_inlier_points"] = n_in
     return entry
-
-
-def register(model_dir, image_paths, cam, threads, max_features, ratio, max_distance,
-             max_error_px, min_inliers, min_inlier_ratio):
-    """The former entry point: the `medoid` matcher against every point, with the acceptance
-    rule applied here (kept for callers of the old signature)."""
-    opts = {
-        "matcher": "medoid",
-        "threads": threads,
-        "max_features": max_features,
-        "ratio": ratio,
-        "max_distance": max_distance,
-        "max_error_px": max_error_px,
-        "frustum_prior": False,
-    }
-    out = json.loads(register_views(model_dir, image_paths, cam, json.dumps(opts), None))
-    for e in out:
-        e["registered"] = e["cam_from_world"] is not None and (
-            e["num_inliers"] >= min_inliers and e["inlier_ratio"] >= min_inlier_ratio
-        )
-    return json.dumps(out)
 
 
 def register_views(model_dir, image_paths, cam, options_json, priors):
@@ -543,16 +539,37 @@ def register_views(model_dir, image_paths, cam, options_json, priors):
                                       len(cand), ratio, max_distance)
             pi = cand[ci]
         est = _estimate(kp[qi, :2], xyz[pi], camera, o["max_error_px"])
-        out.append(_entry(len(desc), len(qi), est))
+        out.append(_entry(len(desc), len(qi), est, 0, pi))
     return json.dumps(out)
 
 
-def _overlapping_images(bank, prior, cam, max_images):
-    """Mapping images whose frustum overlaps the view ``prior``: those with at least 10 of their
-    triangulated keypoints' points inside it, at most ``max_images`` of them, most first."""
-    vis = _in_frustum(bank["xyz"], prior, cam, 0.0)
-    shared = np.bincount(bank["obs_image"][vis[bank["obs_point"]]],
-                         minlength=len(bank["image_names"]))
+def _overlapping_images(bank, prior, cam, max_images, max_angle_deg=60.0, max_scale=2.0):
+    """Mapping images whose frustum overlaps the view ``prior``: for each, the observations of
+    points inside the view's frustum that it saw in a way SIFT can match, from a similar
+    direction (the rays from the point to the two camera centres at most ``max_angle_deg``
+    apart, so that a point seen from the far side of a shelf does not count) and at a similar
+    distance (ratio at most ``max_scale``; a richly textured image 25 m away would otherwise
+    outrank the weak one next to the view); those with at least 10, at most ``max_images``,
+    most first."""
+    xyz = bank["xyz"]
+    vis = _in_frustum(xyz, prior, cam, 0.0)
+    m = np.asarray(prior, dtype=np.float64).reshape(3, 4)
+    qc = -m[:, :3].T @ m[:, 3]
+    if "centres" not in bank:
+        ms = bank["image_cam_from_world"].reshape(-1, 3, 4)
+        bank["centres"] = -np.einsum("kji,kj->ki", ms[:, :, :3], ms[:, :, 3])
+    sel = np.where(vis[bank["obs_point"]])[0]
+    p = xyz[bank["obs_point"][sel]]
+    img = bank["obs_image"][sel]
+    r1 = qc - p
+    r2 = bank["centres"][img] - p
+    cos = (r1 * r2).sum(1) / np.maximum(
+        np.linalg.norm(r1, axis=1) * np.linalg.norm(r2, axis=1), 1e-12)
+    n1, n2 = np.linalg.norm(r1, axis=1), np.linalg.norm(r2, axis=1)
+    scale = np.maximum(n1, 1e-12) / np.maximum(n2, 1e-12)
+    ok = ((cos >= np.cos(np.radians(max_angle_deg))) & (scale <= max_scale)
+          & (scale >= 1.0 / max_scale))
+    shared = np.bincount(img[ok], minlength=len(bank["image_names"]))
     order = np.argsort(-shared, kind="stable")
     order = order[shared[order] >= 10]
     return [int(i) for i in order[: int(max_images)]]
@@ -611,7 +628,7 @@ def _register_colmap(model_dir, image_paths, cam, o, priors):
                 candidates.append(list(range(len(names))))
             else:
                 candidates.append(_overlapping_images(bank, prior, cam,
-                                                      o.get("max_model_images", 40)))
+                                                      o.get("max_model_images", 60)))
         pairs_path = os.path.join(scratch, "pairs.txt")
         with open(pairs_path, "w") as f:
             for qn, cands in zip(qnames, candidates):
@@ -634,6 +651,7 @@ def _register_colmap(model_dir, image_paths, cam, o, priors):
             q = db.read_image_with_name(qn)
             kp = np.asarray(db.read_keypoints(q.image_id), dtype=np.float64)
             pairs2d3d = set()
+            verified = []
             for i in cands:
                 mid = model_ids.get(names[i])
                 if mid is None or not db.exists_two_view_geometry(q.image_id, mid):
@@ -642,6 +660,7 @@ def _register_colmap(model_dir, image_paths, cam, o, priors):
                 m = np.asarray(tvg.inlier_matches, dtype=np.int64).reshape(-1, 2)
                 if len(m) == 0:
                     continue
+                verified.append((i, len(m)))
                 table = bank["kp_to_point"][i]
                 ok = m[:, 1] < len(table)
                 m = m[ok]
@@ -651,7 +670,9 @@ def _register_colmap(model_dir, image_paths, cam, o, priors):
             corr = np.array(sorted(pairs2d3d), dtype=np.int64).reshape(-1, 2)
             _reseed()
             est = _estimate(kp[corr[:, 0], :2], xyz[corr[:, 1]], camera, o["max_error_px"])
-            out.append(_entry(len(kp), len(corr), est, len(cands)))
+            e = _entry(len(kp), len(corr), est, len(cands), corr[:, 1])
+            e["verified_images"] = verified
+            out.append(e)
         db.close()
         return out
     finally:

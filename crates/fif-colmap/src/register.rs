@@ -114,7 +114,7 @@ impl Default for RegistrationOptions {
         Self {
             matcher: Matcher::default(),
             frustum_prior: true,
-            max_model_images: 40,
+            max_model_images: 60,
             ratio: 0.8,
             max_distance: 0.7,
             max_error_px: 4.0,
@@ -187,6 +187,10 @@ pub struct Registration {
     pub num_inliers: usize,
     /// Inliers / matches.
     pub inlier_ratio: f64,
+    /// Distinct 3D points among the inliers: equal to `num_inliers` for `tracks` and `medoid`
+    /// (one keypoint per point); `colmap` can match one point from several keypoints (SIFT's
+    /// second orientation at the same spot, or two images' keypoints), as COLMAP's mapper does.
+    pub num_inlier_points: usize,
     /// Mapping images matched against (`colmap`; 0 for the other matchers).
     pub num_model_images: usize,
     /// The estimated `T_wc`, when RANSAC returned one (also for rejected estimates).
@@ -276,6 +280,8 @@ struct RawRegistration {
     cam_from_world: Option<Vec<f64>>,
     #[serde(default)]
     num_model_images: usize,
+    #[serde(default)]
+    num_inlier_points: usize,
 }
 
 /// Registers the image files `images` against `model`. `truth` are the poses the views claim:
@@ -356,6 +362,7 @@ pub fn register_images(
                 num_matches: r.num_matches,
                 num_inliers: r.num_inliers,
                 inlier_ratio: r.inlier_ratio,
+                num_inlier_points: r.num_inlier_points,
                 num_model_images: r.num_model_images,
                 estimate,
                 position_error_m,
@@ -418,6 +425,7 @@ mod tests {
             num_matches: 0,
             num_inliers: 0,
             inlier_ratio: 0.0,
+            num_inlier_points: 0,
             num_model_images: 0,
             estimate: None,
             position_error_m: dt,
@@ -463,6 +471,7 @@ mod tests {
             num_matches: 80,
             num_inliers: 27,
             inlier_ratio: 27.0 / 80.0,
+            num_inlier_points: 27,
             num_model_images: 0,
             estimate: Some(Pose::from_translation(Vector3::new(0.01, 0.0, 0.0))),
             position_error_m: 0.01,

@@ -186,8 +186,11 @@ fn new_views_register_within_centimetres_with_every_matcher_and_a_plain_wall_fai
             assert!(r.seconds > 0.0);
             if matcher == Matcher::Colmap {
                 assert!(r.num_model_images > 0 && r.num_model_images <= opts.max_model_images);
+                assert!(r.num_inlier_points > 0 && r.num_inlier_points <= r.num_inliers);
             } else {
                 assert_eq!(r.num_model_images, 0);
+                // One keypoint per point: every inlier is a distinct point.
+                assert_eq!(r.num_inlier_points, r.num_inliers);
             }
         }
         let wall = &regs[3];
