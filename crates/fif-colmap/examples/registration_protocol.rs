@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use fif_colmap::{
-    Matcher, MappingConfig, Registration, RegistrationOptions, SfmModel, exploration_poses,
+    MappingConfig, Matcher, Registration, RegistrationOptions, SfmModel, exploration_poses,
     map_from_known_poses, register_images, render_views,
 };
 use fif_core::{PinholeCamera, Pose};

@@ -24,7 +24,10 @@ struct Mapped {
 
 fn room_config() -> MappingConfig {
     let cfg = MappingConfig::room();
-    assert_eq!(cfg.threads, 1, "the room is mapped with one thread (deterministic)");
+    assert_eq!(
+        cfg.threads, 1,
+        "the room is mapped with one thread (deterministic)"
+    );
     cfg
 }
 
@@ -238,9 +241,10 @@ fn views_rendered_1_m_or_15_deg_off_their_claimed_pose_fail_by_the_error_rule() 
         .collect();
     for matcher in Matcher::ALL {
         let who = matcher.name();
-        for (label, rendered, offset_m, offset_deg) in
-            [("shifted", &shifted, 1.0, 0.0), ("turned", &turned, 0.0, 15.0)]
-        {
+        for (label, rendered, offset_m, offset_deg) in [
+            ("shifted", &shifted, 1.0, 0.0),
+            ("turned", &turned, 0.0, 15.0),
+        ] {
             let regs = register_rendered(
                 &m.bridge,
                 &m.model,
@@ -257,7 +261,10 @@ fn views_rendered_1_m_or_15_deg_off_their_claimed_pose_fail_by_the_error_rule() 
                 assert!(r.registered, "{who} {label} view {k}: {r:?}");
                 let est = r.estimate.as_ref().unwrap();
                 let (dt, dr) = fif_colmap::pose_error(&rendered[k], est);
-                assert!(dt < 0.05 && dr < 1.0, "{who} {label} view {k}: {dt} m {dr} deg");
+                assert!(
+                    dt < 0.05 && dr < 1.0,
+                    "{who} {label} view {k}: {dt} m {dr} deg"
+                );
                 assert!((r.position_error_m - offset_m).abs() < 0.05, "{r:?}");
                 assert!((r.rotation_error_deg - offset_deg).abs() < 1.0, "{r:?}");
             }
@@ -270,7 +277,10 @@ fn views_of_another_scene_fail() {
     let Some(m) = mapped() else { return };
     let claimed = good_queries();
     // Another room (other boxes and textures), and the warehouse, seen from the same poses.
-    for (label, scene) in [("room-6", Scene::room(6)), ("warehouse", Scene::warehouse(0))] {
+    for (label, scene) in [
+        ("room-6", Scene::room(6)),
+        ("warehouse", Scene::warehouse(0)),
+    ] {
         for matcher in Matcher::ALL {
             let who = matcher.name();
             let regs = register_rendered(
@@ -296,7 +306,10 @@ fn remapping_gives_the_same_model_bit_for_bit_and_an_old_model_gets_its_tracks()
     let Some(m) = mapped() else { return };
     let dir = fresh_dir("fif-colmap-room-rerun");
     let again = map_room(&m.bridge, &m.scene, &dir);
-    assert_ne!(again.dir, m.model.dir, "the rerun must not come from the cache");
+    assert_ne!(
+        again.dir, m.model.dir,
+        "the rerun must not come from the cache"
+    );
     assert_eq!(again.key, m.model.key);
     assert_eq!(again.num_verified_pairs, m.model.num_verified_pairs);
     assert_eq!(again.landmarks.len(), m.model.landmarks.len());
@@ -332,7 +345,15 @@ fn remapping_gives_the_same_model_bit_for_bit_and_an_old_model_gets_its_tracks()
     let opts = options(Matcher::Tracks);
     let with_file = register_rendered(&m.bridge, &m.model, &m.scene, views, views, &opts, "q-file");
     std::fs::remove_file(dir.join("tracks.npz")).unwrap();
-    let derived = register_rendered(&m.bridge, &again, &m.scene, views, views, &opts, "q-derived");
+    let derived = register_rendered(
+        &m.bridge,
+        &again,
+        &m.scene,
+        views,
+        views,
+        &opts,
+        "q-derived",
+    );
     assert!(dir.join("tracks.npz").exists());
     assert!(derived[0].registered, "{:?}", derived[0]);
     assert_eq!(derived[0].num_matches, with_file[0].num_matches);
