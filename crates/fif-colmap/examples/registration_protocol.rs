@@ -181,7 +181,7 @@ fn main() {
     }
     let view_dir = args.cache.join("views");
     std::fs::create_dir_all(&view_dir).unwrap();
-    let truth: Vec<Pose> = views.iter().map(|v| v.2.clone()).collect();
+    let truth: Vec<Pose> = views.iter().map(|v| v.2).collect();
     let names = render_views(&scene, &camera, &truth, &view_dir, "view").unwrap();
     let paths: Vec<String> = names
         .iter()

@@ -154,7 +154,8 @@ impl Rejection {
             Rejection::NoPose
         } else if inliers < min_inliers {
             Rejection::MinInliers
-        } else if !(ratio >= min_inlier_ratio) {
+        } else if ratio.partial_cmp(&min_inlier_ratio).is_none_or(|o| o.is_lt()) {
+            // A NaN ratio is rejected too.
             Rejection::MinRatio
         } else {
             Rejection::None
