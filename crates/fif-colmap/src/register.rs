@@ -154,7 +154,10 @@ impl Rejection {
             Rejection::NoPose
         } else if inliers < min_inliers {
             Rejection::MinInliers
-        } else if ratio.partial_cmp(&min_inlier_ratio).is_none_or(|o| o.is_lt()) {
+        } else if ratio
+            .partial_cmp(&min_inlier_ratio)
+            .is_none_or(|o| o.is_lt())
+        {
             // A NaN ratio is rejected too.
             Rejection::MinRatio
         } else {
