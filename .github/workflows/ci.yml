@@ -26,5 +26,6 @@ jobs:
         with:
           name: figures-and-results
           path: |
+            out/quick/
             figures/
             results/

@@ -10,7 +10,7 @@ use fif_core::io::AnyField;
 use fif_core::map::SampledAt;
 use fif_core::stats::quantile_sorted as quantile;
 use fif_core::{
-    AllLandmarks, FactorKind, InformationMap, Lattice, Metric, ModelSpec, PointCloudMap, QueryAt,
+    AllLandmarks, FactorKind, InformationMap, Metric, ModelSpec, PointCloudMap, QueryAt,
     VisibilityApprox,
 };
 
@@ -59,16 +59,11 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
             "--model {spec}: the demo needs an information-factor model (quad:<v>, gp:<N_s>, poly:<p>)"
         ));
     }
-    let landmarks = fif_sim::paper_landmarks(a.seed);
-    let lattice = Lattice::new(
-        fif_sim::PAPER_FIELD_MIN,
-        fif_sim::PAPER_FIELD_MAX,
-        fif_sim::PAPER_RESOLUTION,
-    )
-    .map_err(|e| e.to_string())?;
-    let pose_min = fif_sim::PAPER_FIELD_MIN.map(|v| 0.8 * v);
-    let pose_max = fif_sim::PAPER_FIELD_MAX.map(|v| 0.8 * v);
-    let poses = fif_sim::random_poses(a.poses, pose_min, pose_max, a.seed + 1);
+    let fif_sim::PaperSetting {
+        landmarks,
+        lattice,
+        poses,
+    } = fif_sim::PaperSetting::new(1000, a.seed, a.poses, a.seed + 1);
     println!(
         "fif demo: {} landmarks (seed {}) uniform in 10 x 10 x 5 m; field over 9 x 9 x 4 m at {} m = {}x{}x{} = {} lattice points",
         landmarks.len(),
@@ -114,7 +109,7 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
     for p in &poses {
         let exact = pc_near.fim(p).map_err(|e| e.to_string())?;
         let approx = near.fim(p).map_err(|e| e.to_string())?;
-        diffs.push(100.0 * (approx - exact).norm() / exact.norm());
+        diffs.push(fif_core::fim_rel_diff::fim_rel_diff_pct(&approx, &exact));
     }
     diffs.sort_by(f64::total_cmp);
     println!(
