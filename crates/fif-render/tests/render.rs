@@ -191,3 +191,54 @@ fn warehouse_render_timing() {
     );
     assert!(img.depth.iter().all(|d| d.is_finite()));
 }
+
+/// The `dense` warehouse renders exactly as before the paper-like condition was added: FNV-1a
+/// of the RGB and depth bytes of three views of `Scene::warehouse(0)` (160x120), computed before
+/// that change.
+#[test]
+fn dense_warehouse_render_is_pinned() {
+    let scene = Scene::warehouse(0);
+    let cam = PinholeCamera {
+        fx: 80.0,
+        fy: 80.0,
+        cx: 80.0,
+        cy: 60.0,
+        width: 160.0,
+        height: 120.0,
+    };
+    let views = [
+        (Vec3::new(2.0, 2.0, 2.0), Vec3::new(30.0, 2.0, 1.5)),
+        (Vec3::new(20.0, 6.5, 2.0), Vec3::new(20.0, 4.0, 2.5)),
+        (Vec3::new(25.0, 25.0, 2.0), Vec3::new(40.0, 20.0, 0.5)),
+    ];
+    let mut got = Vec::new();
+    for (eye, target) in views {
+        let img = render(
+            &scene,
+            &cam,
+            &look_at(eye, target, Vec3::z()),
+            &RenderOptions::default(),
+        )
+        .unwrap();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in img
+            .rgb
+            .iter()
+            .copied()
+            .chain(img.depth.iter().flat_map(|d| d.to_le_bytes()))
+        {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        got.push(h);
+    }
+    eprintln!("{got:#018x?}");
+    assert_eq!(
+        got,
+        [
+            3_595_583_565_012_192_802,
+            11_157_819_547_118_282_659,
+            11_401_103_565_380_165_902
+        ]
+    );
+}

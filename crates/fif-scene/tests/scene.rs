@@ -266,3 +266,49 @@ fn textures_are_deterministic_dense_and_not_periodic() {
     // Different seeds give different textures.
     assert!(correlation(&p, &luminance_patch(&Texture::rich(1235), 0.3, 0.2)).abs() < 0.3);
 }
+
+/// FNV-1a over bytes (the pins below).
+fn fnv(h: &mut u64, bytes: &[u8]) {
+    for &b in bytes {
+        *h ^= b as u64;
+        *h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+}
+
+/// A hash of every box and every face texture of a scene, and the albedo of each face at a few
+/// surface points.
+fn scene_hash(s: &Scene) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for (i, b) in s.boxes().iter().enumerate() {
+        for c in b.min.iter().chain(b.max.iter()) {
+            fnv(&mut h, &c.to_bits().to_le_bytes());
+        }
+        for f in 0..6 {
+            let t = s.texture(SurfaceId((i * 6 + f) as u32));
+            fnv(&mut h, &t.seed.to_le_bytes());
+            fnv(&mut h, format!("{:?}", t.kind).as_bytes());
+            for c in t.base.iter().chain(&t.accent).chain(&t.accent2) {
+                fnv(&mut h, &c.to_bits().to_le_bytes());
+            }
+            for (u, v) in [(0.013, 0.021), (0.37, 0.11), (1.9, 0.73)] {
+                for c in t.albedo(u, v) {
+                    fnv(&mut h, &c.to_bits().to_le_bytes());
+                }
+            }
+        }
+    }
+    h
+}
+
+/// The `dense` warehouse (today's `Scene::warehouse`) is pinned bit for bit: boxes, textures
+/// and albedo. The hashes were computed before the paper-like condition was added; a change
+/// here changes every committed dense-condition result.
+#[test]
+fn dense_warehouse_is_pinned_bit_for_bit() {
+    let got: Vec<u64> = [0u64, 7]
+        .iter()
+        .map(|&s| scene_hash(&Scene::warehouse(s)))
+        .collect();
+    eprintln!("{got:#018x?}");
+    assert_eq!(got, [0x9208_6368_534d_0ae3, 0x6222_5f6f_a59a_261c]);
+}
