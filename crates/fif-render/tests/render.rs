@@ -242,3 +242,90 @@ fn dense_warehouse_render_is_pinned() {
         ]
     );
 }
+
+/// Local contrast of a rendered view: the RMS (0-255 grey levels) of luminance minus the mean
+/// of its 5x5 neighbourhood, i.e. the detail a feature detector sees (smooth shading
+/// gradients across a plain wall do not count).
+fn local_contrast(img: &fif_render::Image) -> f64 {
+    let (w, h) = (img.width as usize, img.height as usize);
+    let l: Vec<f64> = img
+        .rgb
+        .chunks(3)
+        .map(|c| 0.3 * c[0] as f64 + 0.59 * c[1] as f64 + 0.11 * c[2] as f64)
+        .collect();
+    let (mut sum, mut n) = (0.0, 0usize);
+    for y in 2..h - 2 {
+        for x in 2..w - 2 {
+            let mut m = 0.0;
+            for dy in 0..5 {
+                for dx in 0..5 {
+                    m += l[(y + dy - 2) * w + x + dx - 2];
+                }
+            }
+            let d = l[y * w + x] - m / 25.0;
+            sum += d * d;
+            n += 1;
+        }
+    }
+    (sum / n as f64).sqrt()
+}
+
+/// In the paper-like warehouse the big surfaces really are plain: a view filled by the plain
+/// x = 50 end wall, and one filled by the concrete floor, have a local contrast of a fraction of
+/// a grey level and about 2 levels (measured 0.16 and 1.9), while the dense floor is
+/// high-contrast noise (16.5); a view of the shelves' cargo
+/// keeps texture.
+#[test]
+fn paper_like_plain_surfaces_render_low_contrast() {
+    use fif_scene::Condition;
+    let cam = PinholeCamera {
+        fx: 160.0,
+        fy: 160.0,
+        cx: 160.0,
+        cy: 120.0,
+        width: 320.0,
+        height: 240.0,
+    };
+    let opts = RenderOptions::default();
+    let wall = look_at(
+        Vec3::new(47.0, 24.0, 4.0),
+        Vec3::new(50.0, 24.0, 4.0),
+        Vec3::z(),
+    );
+    let floor = look_at(
+        Vec3::new(30.0, 24.0, 1.5),
+        Vec3::new(30.5, 24.2, 0.0),
+        Vec3::z(),
+    );
+    let shelf = look_at(
+        Vec3::new(15.0, 9.0, 1.5),
+        Vec3::new(15.0, 11.5, 1.5),
+        Vec3::z(),
+    );
+    let contrast_of = |c: Condition, pose: &fif_render::Pose| {
+        let s = Scene::warehouse_with(0, c);
+        let img = render(&s, &cam, pose, &opts).unwrap();
+        assert!(img.depth.iter().all(|d| d.is_finite()));
+        local_contrast(&img)
+    };
+    let (pw, pf, ps) = (
+        contrast_of(Condition::PaperLike, &wall),
+        contrast_of(Condition::PaperLike, &floor),
+        contrast_of(Condition::PaperLike, &shelf),
+    );
+    let (dw, df) = (
+        contrast_of(Condition::Dense, &wall),
+        contrast_of(Condition::Dense, &floor),
+    );
+    eprintln!(
+        "local contrast: paper-like wall {pw:.2} floor {pf:.2} shelf {ps:.2}; dense wall {dw:.2} floor {df:.2}"
+    );
+    assert!(pw < 0.5, "plain wall local contrast {pw}");
+    assert!(pf < 3.0, "concrete floor local contrast {pf}");
+    assert!(
+        df > 10.0 && ps > 8.0,
+        "dense floor {df}, paper-like shelf {ps}"
+    );
+    // The dense x = 50 wall is plain there too (the only plain wall of the dense warehouse).
+    assert!(dw < 0.5, "dense end wall local contrast {dw}");
+}

@@ -6,6 +6,13 @@
 //! lattice hash takes the full 64-bit cell index, there is no period over any practical extent.
 //! The "plain" kind is a constant colour with very low-amplitude noise (deliberately
 //! feature-poor surfaces).
+//!
+//! The paper-like warehouse ([`crate::Condition::PaperLike`]) adds two kinds: "concrete"
+//! (a floor of faint, low-contrast blotches and grain with saw-cut joints every 6 m) and
+//! "cargo" (cardboard or shrink-wrap of low contrast carrying a few printed labels with bar
+//! codes and text lines, the only high-contrast detail). Their contrast is the texture's
+//! [`Texture::contrast`]; the rich and plain kinds ignore it, so the dense warehouse is
+//! unchanged.
 
 use serde::{Deserialize, Serialize};
 
@@ -16,6 +23,12 @@ pub enum TextureKind {
     Rich,
     /// Nearly constant colour (amplitude ~1 %).
     Plain,
+    /// Concrete floor: low-contrast blotches and grain (amplitude [`Texture::contrast`]),
+    /// dark saw-cut joints every 6 m.
+    Concrete,
+    /// Cargo: cardboard or shrink-wrap of low contrast with printed labels (a label cell of
+    /// 0.35 m holds a label with probability `accent2[0]`).
+    Cargo,
 }
 
 /// A seeded procedural texture.
@@ -31,6 +44,14 @@ pub struct Texture {
     pub accent: [f32; 3],
     /// Second accent colour used by shapes.
     pub accent2: [f32; 3],
+    /// Relative amplitude of the low-contrast variation of [`TextureKind::Concrete`] and
+    /// [`TextureKind::Cargo`] (e.g. 0.06 = +-6 %); ignored by the other kinds.
+    #[serde(default = "unit_contrast")]
+    pub contrast: f32,
+}
+
+fn unit_contrast() -> f32 {
+    1.0
 }
 
 /// SplitMix64 finaliser: a good 64-bit integer mixer.
@@ -149,6 +170,7 @@ impl Texture {
             base,
             accent,
             accent2,
+            contrast: 1.0,
         }
     }
 
@@ -162,7 +184,67 @@ impl Texture {
             base,
             accent: base,
             accent2: base,
+            contrast: 1.0,
         }
+    }
+
+    /// Plain (feature-poor) texture of a given colour (painted metal, a plain wall): the
+    /// [`TextureKind::Plain`] kind with base `base`.
+    pub fn plain_colour(seed: u64, base: [f32; 3]) -> Self {
+        Self {
+            seed,
+            kind: TextureKind::Plain,
+            base,
+            accent: base,
+            accent2: base,
+            contrast: 1.0,
+        }
+    }
+
+    /// Concrete floor of grey `base` with variation amplitude `contrast` (see
+    /// [`TextureKind::Concrete`]).
+    pub fn concrete(seed: u64, base: [f32; 3], contrast: f32) -> Self {
+        Self {
+            seed,
+            kind: TextureKind::Concrete,
+            base,
+            accent: base.map(|c| c * 0.8),
+            accent2: base,
+            contrast,
+        }
+    }
+
+    /// Cargo: a cardboard, shrink-wrap or painted-crate colour chosen by `seed`, variation
+    /// amplitude `contrast`, a printed label in a 0.35 m cell with probability `label_density`
+    /// (see [`TextureKind::Cargo`]).
+    pub fn cargo(seed: u64, contrast: f32, label_density: f32) -> Self {
+        const PALETTE: [[f32; 3]; 6] = [
+            [0.62, 0.47, 0.31], // cardboard
+            [0.55, 0.41, 0.27], // darker cardboard
+            [0.68, 0.54, 0.38], // light cardboard
+            [0.80, 0.82, 0.84], // white shrink-wrap
+            [0.32, 0.44, 0.62], // blue crate
+            [0.48, 0.52, 0.40], // olive crate
+        ];
+        let h = mix64(seed ^ 0xC0);
+        let mut base = PALETTE[(h % PALETTE.len() as u64) as usize];
+        let tint = unit(mix64(h)) as f32;
+        for c in base.iter_mut() {
+            *c *= 0.9 + 0.2 * tint;
+        }
+        Self {
+            seed,
+            kind: TextureKind::Cargo,
+            base,
+            accent: [0.93, 0.93, 0.90], // label paper
+            accent2: [label_density, 0.0, 0.0],
+            contrast,
+        }
+    }
+
+    /// Whether the surface is feature-poor by construction (plain, or a concrete floor).
+    pub fn is_feature_poor(&self) -> bool {
+        matches!(self.kind, TextureKind::Plain | TextureKind::Concrete)
     }
 
     /// Albedo (linear RGB in `[0, 1]`) at surface coordinates `(u, v)` in metres.
@@ -190,6 +272,64 @@ impl Texture {
                 };
                 [col[0] * k, col[1] * k, col[2] * k].map(|c| c.clamp(0.0, 1.0))
             }
+            TextureKind::Concrete => {
+                let blotch = fbm(u, v, self.seed, 2.5, 3, 0.5) as f32 - 0.5;
+                let grain = value_noise(u * 30.0, v * 30.0, self.seed ^ 0xC1) as f32 - 0.5;
+                let mut k = 1.0 + self.contrast * (1.6 * blotch + 0.5 * grain);
+                // Saw-cut joints: 1.5 cm dark lines every 6 m.
+                let joint = |x: f64| (x.rem_euclid(6.0)) < 0.015;
+                if joint(u) || joint(v) {
+                    k *= 0.8;
+                }
+                self.base.map(|c| (c * k).clamp(0.0, 1.0))
+            }
+            TextureKind::Cargo => {
+                if let Some(c) = label(u, v, self.seed ^ 0x1A, self.accent2[0] as f64) {
+                    return c;
+                }
+                let n = fbm(u, v, self.seed, 0.6, 3, 0.5) as f32 - 0.5;
+                let k = 1.0 + self.contrast * 2.0 * n;
+                self.base.map(|c| (c * k).clamp(0.0, 1.0))
+            }
         }
     }
+}
+
+/// A printed label layer (cells of 0.35 m, one label in a cell with probability `density`):
+/// the label colour at `(u, v)` when the point lies on a label. A label is a white rectangle
+/// (8-20 x 6-14 cm) with a bar code in its lower part and dark text lines above.
+fn label(u: f64, v: f64, seed: u64, density: f64) -> Option<[f32; 3]> {
+    const CELL: f64 = 0.35;
+    let (cx, cy) = ((u / CELL).floor(), (v / CELL).floor());
+    let h = hash2(cx as i64, cy as i64, seed);
+    if unit(h) >= density {
+        return None;
+    }
+    let h2 = mix64(h);
+    let w = 0.08 + 0.12 * unit(h2);
+    let ht = 0.06 + 0.08 * unit(mix64(h2 ^ 3));
+    let x0 = cx * CELL + (CELL - w) * unit(mix64(h2 ^ 5));
+    let y0 = cy * CELL + (CELL - ht) * unit(mix64(h2 ^ 9));
+    let (lx, ly) = (u - x0, v - y0);
+    if !(0.0..w).contains(&lx) || !(0.0..ht).contains(&ly) {
+        return None;
+    }
+    let paper = [0.93, 0.93, 0.90];
+    let ink = [0.08, 0.08, 0.09];
+    let margin = 0.008;
+    if lx < margin || lx > w - margin || ly < margin || ly > ht - margin {
+        return Some(paper);
+    }
+    if ly < 0.45 * ht {
+        // Bar code: bars of 2-6 mm.
+        let bar = (lx / 0.004).floor() as i64;
+        let dark = mix64(h2 ^ bar as u64) & 3 != 0;
+        return Some(if dark && bar % 2 == 0 { ink } else { paper });
+    }
+    // Text lines: rows of 1 cm with 1.2 cm "words".
+    let row = ((ly - 0.45 * ht) / 0.012).floor() as i64;
+    let in_row = ((ly - 0.45 * ht) / 0.012).fract() < 0.6;
+    let word = (lx / 0.012).floor() as i64;
+    let inked = in_row && hash2(word, row, h2) & 7 < 5;
+    Some(if inked { ink } else { paper })
 }
