@@ -23,11 +23,12 @@ pub enum TextureKind {
     Rich,
     /// Nearly constant colour (amplitude ~1 %).
     Plain,
-    /// Concrete floor: low-contrast blotches and grain (amplitude [`Texture::contrast`]),
-    /// dark saw-cut joints every 6 m.
+    /// Concrete floor: low-contrast blotches (2.5 m), stains (0.4 m) and grain (3 cm) of
+    /// amplitude [`Texture::contrast`], dark saw-cut joints every 6 m.
     Concrete,
-    /// Cargo: cardboard or shrink-wrap of low contrast with printed labels (a label cell of
-    /// 0.35 m holds a label with probability `accent2[0]`).
+    /// Cargo: cardboard or shrink-wrap with mottling (25 cm to 3 cm) of amplitude
+    /// [`Texture::contrast`] and printed labels (a label cell of 0.35 m holds a label with
+    /// probability `accent2[0]`).
     Cargo,
 }
 
@@ -274,8 +275,9 @@ impl Texture {
             }
             TextureKind::Concrete => {
                 let blotch = fbm(u, v, self.seed, 2.5, 3, 0.5) as f32 - 0.5;
+                let stain = fbm(u, v, self.seed ^ 0xC2, 0.4, 3, 0.6) as f32 - 0.5;
                 let grain = value_noise(u * 30.0, v * 30.0, self.seed ^ 0xC1) as f32 - 0.5;
-                let mut k = 1.0 + self.contrast * (1.6 * blotch + 0.5 * grain);
+                let mut k = 1.0 + self.contrast * (1.0 * blotch + 1.2 * stain + 0.5 * grain);
                 // Saw-cut joints: 1.5 cm dark lines every 6 m.
                 let joint = |x: f64| (x.rem_euclid(6.0)) < 0.015;
                 if joint(u) || joint(v) {
@@ -287,7 +289,7 @@ impl Texture {
                 if let Some(c) = label(u, v, self.seed ^ 0x1A, self.accent2[0] as f64) {
                     return c;
                 }
-                let n = fbm(u, v, self.seed, 0.6, 3, 0.5) as f32 - 0.5;
+                let n = fbm(u, v, self.seed, 0.25, 4, 0.6) as f32 - 0.5;
                 let k = 1.0 + self.contrast * 2.0 * n;
                 self.base.map(|c| (c * k).clamp(0.0, 1.0))
             }

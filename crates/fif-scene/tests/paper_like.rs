@@ -154,3 +154,40 @@ fn the_survey_flies_collision_free_and_looks_along_its_motion() {
         }
     }
 }
+
+fn luminance(c: [f32; 3]) -> f64 {
+    (0.3 * c[0] + 0.59 * c[1] + 0.11 * c[2]) as f64
+}
+
+#[test]
+fn concrete_is_faint_and_cargo_carries_sharp_labels() {
+    use fif_scene::Texture;
+    // Concrete at contrast 0.1: a 2 x 2 m patch at 1 cm (off the joints) varies by a few %.
+    let c = Texture::concrete(1, [0.5; 3], 0.1);
+    let l: Vec<f64> = (0..200 * 200)
+        .map(|i| luminance(c.albedo(0.1 + (i % 200) as f64 * 0.01, 0.1 + (i / 200) as f64 * 0.01)))
+        .collect();
+    let m = l.iter().sum::<f64>() / l.len() as f64;
+    let sd = (l.iter().map(|x| (x - m).powi(2)).sum::<f64>() / l.len() as f64).sqrt();
+    assert!((m - 0.5).abs() < 0.03 && sd / m < 0.05, "mean {m} sd {sd}");
+    // Cargo with a label in every cell: label paper and ink both occur; without labels the
+    // cardboard varies by about its contrast only.
+    let labelled = Texture::cargo(2, 0.18, 1.0);
+    let bare = Texture::cargo(2, 0.18, 0.0);
+    let sample = |t: &Texture| -> Vec<f64> {
+        (0..140 * 140)
+            .map(|i| luminance(t.albedo((i % 140) as f64 * 0.005, (i / 140) as f64 * 0.005)))
+            .collect()
+    };
+    let a = sample(&labelled);
+    assert!(a.iter().any(|&x| x > 0.85) && a.iter().any(|&x| x < 0.12));
+    let b = sample(&bare);
+    let (lo, hi) = b.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| {
+        (lo.min(x), hi.max(x))
+    });
+    assert!(hi / lo < 1.6, "bare cardboard {lo}..{hi}");
+    assert_eq!(
+        labelled.albedo(0.3, 0.2),
+        Texture::cargo(2, 0.18, 1.0).albedo(0.3, 0.2)
+    );
+}
