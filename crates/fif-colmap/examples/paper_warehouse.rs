@@ -101,7 +101,7 @@ fn main() {
     let poses = survey_poses(&scene, &t.survey);
     let cam = PinholeCamera::default();
     // The scene's code is part of the model's identity: bump when textures or layout change.
-    const SCENE_CODE: &str = "paper-like-3";
+    const SCENE_CODE: &str = "paper-like-4";
     let params_json = serde_json::to_string(&(&t.scene, &t.survey, dense, SCENE_CODE)).unwrap();
     let key = content_key(&[params_json.as_bytes()]);
     let label = format!("warehouse-{}-{}-{key}", condition.name(), t.seed);
@@ -215,7 +215,7 @@ fn previews(scene: &Scene, poses: &[Pose], cam: &PinholeCamera, dir: &std::path:
     println!("previews in {}", dir.display());
 }
 
-/// A 10 px/m top view (x right, y up): box footprints grey (darker = taller), r2-a20 landmarks
+/// A 20 px/m top view (x right, y up): box footprints grey (darker = taller), r2-a20 landmarks
 /// blue, those also in r1-a30 red, survey positions green.
 fn top_view(
     scene: &Scene,
@@ -224,8 +224,8 @@ fn top_view(
     poses: &[Pose],
     path: &std::path::Path,
 ) {
-    let s = 10.0;
-    let (w, h) = (520u32, 320u32);
+    let s = 20.0;
+    let (w, h) = (1040u32, 640u32);
     let mut rgb = vec![255u8; (w * h * 3) as usize];
     let put = |x: f64, y: f64, c: [u8; 3], rgb: &mut Vec<u8>| {
         let (px, py) = ((x + 1.0) * s, (31.0 - y) * s);
@@ -244,14 +244,14 @@ fn top_view(
             let mut y = b.min[1];
             while y <= b.max[1] {
                 put(x, y, [g, g, g], &mut rgb);
-                y += 0.05;
+                y += 0.025;
             }
-            x += 0.05;
+            x += 0.025;
         }
     }
     // Landmarks as 2x2 px dots.
     let dot = |x: f64, y: f64, c: [u8; 3], rgb: &mut Vec<u8>| {
-        for (dx, dy) in [(0.0, 0.0), (0.1, 0.0), (0.0, 0.1), (0.1, 0.1)] {
+        for (dx, dy) in [(0.0, 0.0), (0.05, 0.0), (0.0, 0.05), (0.05, 0.05)] {
             put(x + dx, y + dy, c, rgb);
         }
     };

@@ -50,14 +50,15 @@ impl Default for SurveyConfig {
 impl SurveyConfig {
     /// The paper-like warehouse's survey (frozen): its five lanes
     /// ([`PaperLikeParams::lanes`]) between `x = 3` and `x = 47`, two passes (there at 2.0 m,
-    /// back at 3.0 m), a view every 1.5 m, heading wobble +-12 deg, height +-0.3 m, lateral
-    /// +-0.4 m, 8 deg down.
+    /// back at 3.0 m), a view every 1.2 m (403 views in the seed-0 warehouse), heading wobble
+    /// +-12 deg, height +-0.3 m, lateral +-0.4 m, 8 deg down (+-3 deg). Frozen with
+    /// [`PaperLikeParams::default`] (see its calibration table).
     pub fn paper_like() -> Self {
         Self {
             lanes: PaperLikeParams::default().lanes(),
             x_range: [3.0, 47.0],
             heights: vec![2.0, 3.0],
-            step: 1.5,
+            step: 1.2,
             yaw_wobble_deg: 12.0,
             height_wobble: 0.3,
             lateral_wobble: 0.4,

@@ -57,10 +57,25 @@ impl Condition {
 /// Interior of both warehouses (m): `[0, 50] x [0, 30] x [0, 9]`.
 pub const WAREHOUSE_INTERIOR: [f64; 3] = [50.0, 30.0, 9.0];
 
-/// Parameters of the paper-like warehouse. The defaults are frozen: they were calibrated so
-/// that COLMAP's map of [`crate::survey::SurveyConfig::paper_like`] falls in the issue's
-/// target (r2-a20 2,500-5,000 points, r1-a30 30-60 % of it) before any information-aware
-/// planner ran; changing them changes every paper-like result.
+/// Parameters of the paper-like warehouse. The defaults are frozen: they were calibrated on
+/// the mapping alone, before any information-aware planner ran, so that COLMAP's map of
+/// [`crate::survey::SurveyConfig::paper_like`] (seed 0) falls in the target fixed in issue 16
+/// (r2-a20 2,500-5,000 points, r1-a30 30-60 % of it); changing them changes every paper-like
+/// result. The calibration (`crates/fif-colmap/examples/paper_warehouse.rs`, pycolmap 4.2.1,
+/// one thread, pairs within 8 m / 70 deg, 4096 SIFT features):
+///
+/// | try | change | views | r2-a20 | r1-a30 | ratio |
+/// |-----|--------|-------|--------|--------|-------|
+/// | 1 | first materials (printed cargo 0.15, labels 0.25, walls 0.15, 8 posters) | 326 | 1,644 | 1,049 | 0.64 |
+/// | 2 | floor 0.12 / cargo 0.18 contrast (at 2.5 m / 0.6 m scales: no effect) | 326 | 1,642 | 1,048 | 0.64 |
+/// | 3 | floor stains 0.4 m, cardboard mottling 25-3 cm; printed 0.25, labels 0.3 | 326 | 2,029 | 1,278 | 0.63 |
+/// | 4 | texture off the walls (0.06, 5 posters), onto cargo (printed 0.45, labels 0.5) | 325 | 1,816 | 925 | 0.51 |
+/// | 5 | printed 0.75, labels 0.6, fill 0.85 | 322 | 2,645 | 1,492 | 0.56 |
+/// | 6 | floor 0.2, cargo 0.3, labels 0.8, printed 0.9; pallet loads printed 0.2 | 322 | 2,129 | 947 | 0.45 |
+/// | 7 | 8-12 pallets, printed 0.45; a view every 1.2 m (frozen) | 403 | 3,831 | 1,812 | 0.47 |
+///
+/// Walls seen from 2.5-3 m keep ~80 % of their points in r1-a30, the shelves' cargo ~40 %:
+/// the ratio is set by where the texture sits, the count by how much cargo is printed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PaperLikeParams {
@@ -92,6 +107,9 @@ pub struct PaperLikeParams {
     pub posters: usize,
     /// Pallets (stacks of cargo) in the open area.
     pub pallets: [usize; 2],
+    /// Share of the open area's pallet loads that are printed (the rest are cardboard /
+    /// shrink-wrap with labels).
+    pub printed_pallets: f64,
 }
 
 impl Default for PaperLikeParams {
@@ -102,14 +120,15 @@ impl Default for PaperLikeParams {
             shelf_x: [6.0, 44.0],
             cross_aisle: [23.0, 28.0],
             shelf_height: [5.0, 6.0],
-            cargo_fill: 0.7,
-            printed_cargo: 0.15,
-            cargo_contrast: 0.08,
-            label_density: 0.25,
-            floor_contrast: 0.05,
-            textured_walls: 0.15,
-            posters: 8,
-            pallets: [5, 8],
+            cargo_fill: 0.85,
+            printed_cargo: 0.9,
+            cargo_contrast: 0.30,
+            label_density: 0.8,
+            floor_contrast: 0.20,
+            textured_walls: 0.06,
+            posters: 5,
+            pallets: [8, 12],
+            printed_pallets: 0.45,
         }
     }
 }
@@ -273,7 +292,7 @@ impl Scene {
             let mut z = 0.15;
             for _ in 0..layers {
                 let h = rng.random_range(0.3..0.6);
-                let faces = cargo_faces(&mut rng, p);
+                let faces = cargo_faces(&mut rng, p, p.printed_pallets);
                 b.add_box(
                     Aabb::new(
                         [x + 0.05, y + 0.05, z],
@@ -289,10 +308,10 @@ impl Scene {
     }
 }
 
-/// Six faces of one cargo box: printed (rich) with probability `printed_cargo`, otherwise
+/// Six faces of one cargo box: printed (rich) with probability `printed_share`, otherwise
 /// cardboard / shrink-wrap with labels (one colour, each face its own labels).
-fn cargo_faces(rng: &mut StdRng, p: &PaperLikeParams) -> [Texture; 6] {
-    let printed = rng.random::<f64>() < p.printed_cargo;
+fn cargo_faces(rng: &mut StdRng, p: &PaperLikeParams, printed_share: f64) -> [Texture; 6] {
+    let printed = rng.random::<f64>() < printed_share;
     let s: u64 = rng.random();
     std::array::from_fn(|f| {
         let sf = mix64(s ^ (f as u64 + 1).wrapping_mul(0x9E37_79B9));
@@ -348,7 +367,7 @@ fn add_shelf_run(
                 if rng.random::<f64>() < p.cargo_fill {
                     let d: f64 = rng.random_range(0.6..depth);
                     let h = rng.random_range(0.4..1.2);
-                    let faces = cargo_faces(rng, p);
+                    let faces = cargo_faces(rng, p, p.printed_cargo);
                     b.add_box(
                         Aabb::new(
                             [cx, y0 + 0.5 * (depth - d), z + 0.08],

@@ -63,7 +63,8 @@ fn paper_like_aisles_admit_the_papers_2m_robot_radius() {
         // The cross aisle and both end passages join all lanes with 2 m of clearance.
         for x in [0.5 * (p.cross_aisle[0] + p.cross_aisle[1]), 3.0, 47.0] {
             let mut y = 2.5;
-            while y <= 20.0 {
+            // Up to the open area (whose pallets are obstacles of their own).
+            while y <= 18.5 {
                 let d = s.signed_distance(&Vec3::new(x, y, 2.5));
                 assert!(d >= 2.0, "seed {seed}: clearance {d} at ({x}, {y}, 2.5)");
                 y += 0.25;
@@ -109,7 +110,8 @@ fn paper_like_texture_sits_on_cargo_not_on_the_big_surfaces() {
     // Floor, ceiling, most walls and the racks are feature-poor: most of the surface area.
     assert!(area_poor / area_all > 0.75, "{}", area_poor / area_all);
     assert!(
-        cargo > 600 && printed > 0 && printed < cargo,
+        // Cargo of both kinds: labelled cardboard / shrink-wrap and printed boxes.
+        cargo > 100 && printed > 600,
         "{cargo} {printed}"
     );
 }
