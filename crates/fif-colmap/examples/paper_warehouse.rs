@@ -7,12 +7,15 @@
 //!
 //! ```text
 //! FIF_VENV=.venv cargo run --release -p fif-colmap --example paper_warehouse -- \
-//!     [--config try.toml] [--out out/paper-warehouse] [--previews] [--spot] [--dense]
+//!     [--config try.toml] [--out out/paper-warehouse] [--previews] [--spot] [--spot-random N]
+//!     [--dense] [--no-map]
 //! ```
 //! The TOML has optional tables `[scene]` (`fif_scene::PaperLikeParams`), `[survey]`
 //! (`fif_scene::SurveyConfig`) and `[mapping]` (`fif_colmap::MappingConfig`), and an optional
 //! `seed`; what is missing takes the frozen defaults. Each try's row is appended to
-//! `<out>/calibration.jsonl`; models are cached under `<out>/models/<key>`. `--dense` maps the
+//! `<out>/calibration.jsonl`; models are cached under `<out>/models/<key>`. `--spot` registers 40
+//! views along the aisles (both directions), `--spot-random N` N views on the lanes with random
+//! headings. `--dense` maps the
 //! dense warehouse with the same survey path instead (for the two-condition comparison).
 #![allow(clippy::unwrap_used)]
 
@@ -180,7 +183,19 @@ fn main() {
     fif_colmap::write_landmarks_csv(&dir.join("r2-a20.csv"), &r2).unwrap();
     fif_colmap::write_landmarks_csv(&dir.join("r1-a30.csv"), &r1).unwrap();
     if flag("--spot") {
-        spot_check(&bridge, &model, &scene, &t.survey, &cam, &dir.join("spot"));
+        let poses = aisle_views(&scene, &t.survey);
+        spot_check(&bridge, &model, &scene, &poses, &cam, &dir.join("spot"));
+    }
+    if let Some(n) = value("--spot-random") {
+        let poses = random_heading_views(&scene, &t.survey, n.parse().unwrap());
+        spot_check(
+            &bridge,
+            &model,
+            &scene,
+            &poses,
+            &cam,
+            &dir.join("spot-random"),
+        );
     }
 }
 
@@ -274,18 +289,10 @@ fn top_view(
     println!("top view {}", path.display());
 }
 
-/// Register views along the aisles that the survey did not take: every lane, offset 0.7 m
-/// sideways, 2.5 m high, every 5 m, heading along the lane in both directions (with a 10 deg
-/// sideways glance), and report how many fail the paper's rule (not registered, or > 0.5 m /
-/// 10 deg), with the default protocol (`tracks`, 4 px, 30 inliers, ratio 0.25).
-fn spot_check(
-    bridge: &fif_colmap::Bridge,
-    model: &fif_colmap::SfmModel,
-    scene: &Scene,
-    survey: &SurveyConfig,
-    cam: &PinholeCamera,
-    dir: &std::path::Path,
-) {
+/// Views along the aisles that the survey did not take: every lane, offset 0.7 m sideways,
+/// 2.5 m high, every 10 m, heading along the lane in both directions (with a 10 deg sideways
+/// glance), 6 deg down.
+fn aisle_views(scene: &Scene, survey: &SurveyConfig) -> Vec<Pose> {
     let mut poses = Vec::new();
     for (i, &y) in survey.lanes.iter().enumerate() {
         let mut x = survey.x_range[0] + 2.0 + i as f64;
@@ -302,16 +309,56 @@ fn spot_check(
             x += 10.0;
         }
     }
+    poses
+}
+
+/// `n` views at seeded random places on the lanes (x uniform along the lane, within 1 m of
+/// its centre line, 2.0-3.0 m high) with a uniformly random heading, level (like a planner's
+/// yaw that ignores information).
+fn random_heading_views(scene: &Scene, survey: &SurveyConfig, n: usize) -> Vec<Pose> {
+    let mut h = 0x5EED_u64;
+    let mut next = || {
+        h = h.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = h;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut poses = Vec::new();
+    while poses.len() < n {
+        let lane = survey.lanes[(next() * survey.lanes.len() as f64) as usize % survey.lanes.len()];
+        let x = survey.x_range[0] + next() * (survey.x_range[1] - survey.x_range[0]);
+        let eye = Vector3::new(x, lane + 2.0 * next() - 1.0, 2.0 + next());
+        let yaw = std::f64::consts::TAU * next();
+        if scene.signed_distance(&eye) < 0.5 {
+            continue;
+        }
+        let fwd = Vector3::new(yaw.cos(), yaw.sin(), -0.1);
+        poses.push(Pose::looking(Point3::from(eye), fwd, -Vector3::z()).unwrap());
+    }
+    poses
+}
+
+/// Register `poses` (rendered) and report how many fail the paper's rule (not registered, or
+/// > 0.5 m / 10 deg), with the default protocol (`tracks`, 4 px, 30 inliers, ratio 0.25).
+fn spot_check(
+    bridge: &fif_colmap::Bridge,
+    model: &fif_colmap::SfmModel,
+    scene: &Scene,
+    poses: &[Pose],
+    cam: &PinholeCamera,
+    dir: &std::path::Path,
+) {
     let opts = RegistrationOptions::default();
     let t0 = Instant::now();
-    let regs = localize_views(bridge, model, scene, &poses, cam, &opts, dir, &|_, _| {}).unwrap();
+    let regs = localize_views(bridge, model, scene, poses, cam, &opts, dir, &|_, _| {}).unwrap();
     let fails = regs.iter().filter(|r| r.is_failure(0.5, 10.0)).count();
     for (p, r) in poses.iter().zip(&regs) {
         println!(
-            "  spot ({:5.1}, {:5.1}) fwd {:+.0}: matches {:4} inliers {:4} ratio {:.2} {} err {:.3} m {:.2} deg",
+            "  spot ({:5.1}, {:5.1}) yaw {:4.0}: matches {:4} inliers {:4} ratio {:.2} {} err {:.3} m {:.2} deg",
             p.translation.x,
             p.translation.y,
-            p.optical_axis().x.signum(),
+            p.optical_axis().y.atan2(p.optical_axis().x).to_degrees(),
             r.num_matches,
             r.num_inliers,
             r.inlier_ratio,
