@@ -531,11 +531,14 @@ pub fn build_planning_maps(
             (_, None) => unreachable!("field variants have a model"),
             (_, Some(model)) => {
                 let kind = factor_kind(variant.metric().unwrap_or(Metric::Det));
+                // The file format version is part of the key: a cache written by an older build
+                // is rebuilt, not refused.
                 let key = content_hash(&[
                     whash.as_bytes(),
                     spec_json.as_bytes(),
                     model_key(variant, spec).as_bytes(),
                     format!("{kind:?}").as_bytes(),
+                    &fif_core::io::FIELD_FILE_VERSION.to_le_bytes(),
                 ]);
                 let cached = spec
                     .cache_dir
