@@ -16,7 +16,9 @@ pub struct RunInfo {
     pub config: serde_json::Value,
     /// The master seed.
     pub seed: u64,
-    /// `git rev-parse HEAD` of the working tree (with `-dirty` when it has changes), or `unknown`.
+    /// `git rev-parse HEAD` of the working tree (with `-dirty` when its code has changes; the
+    /// generated `results/` and `figures/` do not count, so a run after another run's outputs is
+    /// still clean), or `unknown`.
     pub git_revision: String,
     /// CPU model, logical CPU count and OS.
     pub machine: String,
@@ -39,7 +41,15 @@ fn git_revision() -> String {
     match run(&["rev-parse", "HEAD"]) {
         Some(o) => {
             let rev = String::from_utf8_lossy(&o.stdout).trim().to_string();
-            let dirty = run(&["status", "--porcelain", "--untracked-files=no"])
+            let dirty = run(&[
+                "status",
+                "--porcelain",
+                "--untracked-files=no",
+                "--",
+                ".",
+                ":(exclude)results",
+                ":(exclude)figures",
+            ])
                 .map(|o| !o.stdout.is_empty())
                 .unwrap_or(false);
             if dirty { format!("{rev}-dirty") } else { rev }
