@@ -50,8 +50,8 @@ fn git_revision() -> String {
                 ":(exclude)results",
                 ":(exclude)figures",
             ])
-                .map(|o| !o.stdout.is_empty())
-                .unwrap_or(false);
+            .map(|o| !o.stdout.is_empty())
+            .unwrap_or(false);
             if dirty { format!("{rev}-dirty") } else { rev }
         }
         None => "unknown".into(),
