@@ -12,7 +12,10 @@ use crate::pose::Pose;
 /// Batches of at least this many poses run in parallel; smaller ones on the calling thread.
 pub const PARALLEL_MIN_POSES: usize = 256;
 
-fn many<T: Send, M: InformationMap + Sync + ?Sized>(
+/// `one(map, pose)` for every pose, in pose order: on the calling thread below
+/// [`PARALLEL_MIN_POSES`], in parallel from it. The building block of the batched queries (and of
+/// bindings that need their own per-pose output).
+pub fn map_poses<T: Send, M: InformationMap + Sync + ?Sized>(
     map: &M,
     poses: &[Pose],
     one: impl Fn(&M, &Pose) -> Result<T> + Sync,
@@ -29,7 +32,7 @@ pub fn fim_many<M: InformationMap + Sync + ?Sized>(
     map: &M,
     poses: &[Pose],
 ) -> Vec<Result<Matrix6>> {
-    many(map, poses, |m, p| m.fim(p))
+    map_poses(map, poses, |m, p| m.fim(p))
 }
 
 /// `metric` at every pose, in pose order.
@@ -38,7 +41,7 @@ pub fn metric_many<M: InformationMap + Sync + ?Sized>(
     metric: Metric,
     poses: &[Pose],
 ) -> Vec<Result<f64>> {
-    many(map, poses, |m, p| metric.eval(m, p))
+    map_poses(map, poses, |m, p| metric.eval(m, p))
 }
 
 /// `metric` and its gradient at every pose, in pose order.
@@ -47,5 +50,5 @@ pub fn metric_many_with_gradient<M: InformationMap + Sync + ?Sized>(
     metric: Metric,
     poses: &[Pose],
 ) -> Vec<Result<MetricValue>> {
-    many(map, poses, |m, p| metric.eval_with_gradient(m, p))
+    map_poses(map, poses, |m, p| metric.eval_with_gradient(m, p))
 }

@@ -130,10 +130,9 @@ fn query_at(s: &str) -> PyResult<QueryAt> {
     }
 }
 
-/// Batches of at least this many poses run in parallel (with the GIL released).
-const PARALLEL_MIN_POSES: usize = 256;
-
-/// Per-pose results of a batch: `k` numbers per pose, NaN for outside poses when allowed.
+/// Per-pose results of a batch: `k` numbers per pose, NaN for outside poses when allowed. The
+/// poses go through `fif_core::batch::map_poses` (in parallel for large batches), with the GIL
+/// released.
 fn batch<M: InformationMap + Sync + ?Sized>(
     py: Python<'_>,
     map: &M,
@@ -142,36 +141,27 @@ fn batch<M: InformationMap + Sync + ?Sized>(
     outside: Outside,
     one: impl Fn(&M, &Pose, &mut [f64]) -> fif_core::error::Result<()> + Sync,
 ) -> PyResult<Vec<f64>> {
-    let mut out = vec![0.0; poses.len() * k];
-    let each = |(i, (row, p)): (usize, (&mut [f64], &Pose))| match one(map, p, row) {
-        Ok(()) => Ok(()),
-        Err(FifError::OutsideField { .. }) if outside == Outside::Nan => {
-            row.fill(f64::NAN);
-            Ok(())
-        }
-        Err(e) => Err((i, e)),
-    };
-    let result: Result<(), (usize, FifError)> = if poses.len() < PARALLEL_MIN_POSES {
-        // Small batches stay on the calling thread: handing them to the pool costs more than
-        // the queries.
-        out.chunks_mut(k.max(1))
-            .zip(poses)
-            .enumerate()
-            .try_for_each(each)
-    } else {
-        py.detach(|| {
-            out.par_chunks_mut(k.max(1))
-                .zip(poses.par_iter())
-                .enumerate()
-                .try_for_each(each)
+    let rows = py.detach(|| {
+        fif_core::batch::map_poses(map, poses, |m, p| {
+            let mut row = vec![0.0; k];
+            one(m, p, &mut row).map(|()| row)
         })
-    };
-    result.map_err(|(i, e)| match e {
-        FifError::OutsideField { .. } => value_error(format!(
-            "poses row {i}: {e} (pass outside='nan' to get NaN rows instead)"
-        )),
-        e => value_error(format!("poses row {i}: {e}")),
-    })?;
+    });
+    let mut out = Vec::with_capacity(poses.len() * k);
+    for (i, r) in rows.into_iter().enumerate() {
+        match r {
+            Ok(row) => out.extend(row),
+            Err(FifError::OutsideField { .. }) if outside == Outside::Nan => {
+                out.extend(std::iter::repeat_n(f64::NAN, k));
+            }
+            Err(e @ FifError::OutsideField { .. }) => {
+                return Err(value_error(format!(
+                    "poses row {i}: {e} (pass outside='nan' to get NaN rows instead)"
+                )));
+            }
+            Err(e) => return Err(value_error(format!("poses row {i}: {e}"))),
+        }
+    }
     Ok(out)
 }
 
