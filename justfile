@@ -93,13 +93,13 @@ trajopt *ARGS:
 plan-eval *ARGS: setup
     cargo run --release -p fif-experiments --bin plan_eval -- --config experiments/config/plan_eval.toml {{ARGS}}
 
-# The whole pipeline, resumable (stages already up to date are skipped; `--force` reruns, `--only a,b` picks).
+# The whole pipeline, resumable (stages already up to date are skipped, and inside a stage every finished
+# case; `--force` reruns, `--only a,b` picks, `--shard i/n` runs one share of every harness stage).
 reproduce *ARGS: setup
     cargo build --release --workspace --bins
     cargo run --release -p fif-experiments --bin reproduce -- {{ARGS}}
 
-# The CI-sized pipeline (under 15 minutes on 2 cores). The simulation stages and the results page write
-# under out/quick/; the planning stages (map_warehouse, rrt, trajopt, plan_eval) still overwrite results/ and figures/.
+# The CI-sized pipeline (under 15 minutes on 2 cores), written under out/quick/ (results/ and figures/ are not touched).
 reproduce-quick *ARGS: setup
     cargo build --release --workspace --bins
     cargo run --release -p fif-experiments --bin reproduce -- --quick {{ARGS}}

@@ -4,9 +4,11 @@
 //! Under an output root (the repository by default, `out/quick/` for quick runs):
 //! ```text
 //! results/<experiment>/            summary.{csv,parquet}, raw.*, run.json, table.md
-//! results/warehouse/<set>.csv      the landmark sets of map_warehouse (r2-a20, r1-a30)
-//! results/planning/<experiment>/[<condition>/]<config>/<landmarks>/<map>/[seed-<n>/]
-//!                                  one planning run (path/trajectory, tree, done.json, ...)
+//! results/warehouse/[<condition>/] map_warehouse: <set>.csv (r2-a20, r1-a30), model.json
+//!                                  (summary and run.json of both conditions in results/warehouse/)
+//! results/planning/<planner>/      rrt and trajopt: summary, run.json, and per run
+//!   [<condition>/]<config>/<landmarks>/<map>/[seed-<n>/]  (path or trajectory, tree, growth ...)
+//! results/planning/                plan_eval: localization.*, views.*, failure_rates.*
 //! figures/                         PNG + SVG
 //! state/<experiment>/              resume markers (out/state/ for the repository root)
 //! ```
@@ -28,7 +30,7 @@ pub const DEFAULT_CONDITION: &str = "dense";
 
 /// One planning run: which experiment, scene condition, start/goal config, landmark set, map
 /// variant and seed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RunKey {
     /// `rrt` or `trajopt`.
     pub experiment: String,
@@ -38,10 +40,32 @@ pub struct RunKey {
     pub config: String,
     /// The landmark set (`r2-a20`, `r1-a30`).
     pub landmarks: String,
-    /// The map variant.
+    /// The map variant (serialised as its label).
+    #[serde(serialize_with = "map_label")]
     pub map: MapVariant,
     /// The seed of a repeated run (None: the single run of a deterministic or unseeded planner).
     pub seed: Option<u64>,
+}
+
+fn map_label<S: serde::Serializer>(m: &MapVariant, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&m.label())
+}
+
+impl RunKey {
+    /// A short unique name (a harness case id): `<condition>/<config>/<landmarks>/<map>[/seed-<n>]`.
+    pub fn id(&self) -> String {
+        let mut s = format!(
+            "{}/{}/{}/{}",
+            self.condition,
+            self.config,
+            self.landmarks,
+            self.map.slug()
+        );
+        if let Some(n) = self.seed {
+            s.push_str(&format!("/seed-{n}"));
+        }
+        s
+    }
 }
 
 impl Layout {
@@ -73,9 +97,16 @@ impl Layout {
         &self.results
     }
 
-    /// The results folder of `experiment`.
+    /// The results folder of `experiment`: `results/<experiment>/`, except the Section VI-B
+    /// stages: `map_warehouse` in `results/warehouse/`, the planners in
+    /// `results/planning/<planner>/`, `plan_eval` in `results/planning/`.
     pub fn results(&self, experiment: &str) -> PathBuf {
-        self.results.join(experiment)
+        match experiment {
+            "map_warehouse" => self.results.join("warehouse"),
+            "rrt" | "trajopt" => self.planning(experiment),
+            "plan_eval" => self.results.join("planning"),
+            _ => self.results.join(experiment),
+        }
     }
 
     /// The figures folder.
@@ -93,9 +124,24 @@ impl Layout {
         self.state.join(experiment)
     }
 
-    /// The landmark set `name` exported by `map_warehouse`.
-    pub fn landmark_set(&self, name: &str) -> PathBuf {
-        self.results.join("warehouse").join(format!("{name}.csv"))
+    /// The folder of `map_warehouse`'s outputs for `condition` (`dense` has none of its own).
+    pub fn warehouse(&self, condition: &str) -> PathBuf {
+        let p = self.results.join("warehouse");
+        if condition == DEFAULT_CONDITION {
+            p
+        } else {
+            p.join(condition)
+        }
+    }
+
+    /// The landmark set `name` of `condition` exported by `map_warehouse`.
+    pub fn landmark_set(&self, condition: &str, name: &str) -> PathBuf {
+        self.warehouse(condition).join(format!("{name}.csv"))
+    }
+
+    /// Where `map_warehouse` names the cached COLMAP model of `condition`.
+    pub fn model_pointer(&self, condition: &str) -> PathBuf {
+        self.warehouse(condition).join("model.json")
     }
 
     /// The folder of all runs of a planning experiment.
@@ -194,8 +240,16 @@ mod tests {
             Path::new("results/planning/trajopt/bottom/r1-a30/quad-trace-0.5")
         );
         assert_eq!(
-            Layout::repository().landmark_set("r2-a20"),
+            Layout::repository().landmark_set("dense", "r2-a20"),
             Path::new("results/warehouse/r2-a20.csv")
+        );
+        assert_eq!(
+            Layout::repository().landmark_set("paper-like", "r1-a30"),
+            Path::new("results/warehouse/paper-like/r1-a30.csv")
+        );
+        assert_eq!(
+            Layout::repository().results("rrt"),
+            Path::new("results/planning/rrt")
         );
         assert!(
             Layout::repository()

@@ -5,27 +5,38 @@
 //! - [`layout`]: the only code that knows result paths; [`paper`]: the paper's numbers;
 //! - one module per experiment ([`accuracy`], [`timing`], [`optimal_views`], [`smoothness`],
 //!   [`visibility_models`]), each with its section of the results page ([`page`]);
-//! - [`planning`]: the planning experiments' set-up (map variants, the warehouse world, field
-//!   builds); the planning binaries (`map_warehouse`, `rrt`, `trajopt`, `plan_eval`) still take
-//!   the older [`CommonArgs`] (`--config`, `--quick`, `--out DIR`, `--figures DIR`).
+//! - Section VI-B on the same harness: [`map_warehouse`] (COLMAP maps of both scene conditions),
+//!   [`rrt`], [`trajopt`], [`plan_eval`] (localization of the planned runs), over
+//!   [`planning`] (map variants, field builds), [`worlds`] (condition x landmark set, made on
+//!   first use) and [`interval`] (cluster-bootstrap intervals of failure rates).
 //! - shared helpers: map names in the paper's notation ([`MapName`]), statistics, progress.
 
 pub mod accuracy;
 pub mod harness;
+pub mod interval;
 pub mod layout;
+#[cfg(feature = "colmap")]
+pub mod localize_demo;
+#[cfg(feature = "colmap")]
+pub mod map_warehouse;
 pub mod optimal_views;
 pub mod page;
 pub mod paper;
 #[cfg(feature = "colmap")]
 pub mod pipeline;
+#[cfg(feature = "colmap")]
+pub mod plan_eval;
 pub mod planning;
+pub mod rrt;
+pub mod run_files;
 pub mod smoothness;
 #[cfg(test)]
 mod testdir;
 pub mod timing;
+pub mod trajopt;
 pub mod visibility_models;
+pub mod worlds;
 
-use std::path::PathBuf;
 use std::str::FromStr;
 
 use fif_core::field::BuildOptions;
@@ -33,46 +44,6 @@ use fif_core::{
     AllLandmarks, FactorKind, Field, GpVisibility, Lattice, ModelSpec, PinholeCamera, Point3,
     VisibilityModel,
 };
-use serde::de::DeserializeOwned;
-
-/// The command-line arguments every experiment takes.
-#[derive(clap::Parser, Debug, Clone)]
-pub struct CommonArgs {
-    /// TOML config (default: the paper's protocol).
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Small run for CI (fewer poses, maps and repetitions).
-    #[arg(long)]
-    pub quick: bool,
-    /// Results folder (default: `results/<experiment>`).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Figures folder.
-    #[arg(long, default_value = "figures")]
-    pub figures: PathBuf,
-}
-
-impl CommonArgs {
-    /// The results folder of `experiment`.
-    pub fn out_dir(&self, experiment: &str) -> PathBuf {
-        self.out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("results").join(experiment))
-    }
-}
-
-/// Reads a TOML config, or the default; errors name the file.
-pub fn load_config<T: DeserializeOwned + Default>(
-    path: Option<&std::path::Path>,
-) -> Result<T, String> {
-    match path {
-        None => Ok(T::default()),
-        Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
-        }
-    }
-}
 
 /// A map in the paper's notation `V-M-x`: `PC`, `Q-I-0.5`, `Q-T-0.8`, `G-I-70`, `G-T-30`, and
 /// our polynomial `P-I-8` / `P-T-8`.
@@ -170,17 +141,6 @@ pub fn point_cloud(landmarks: &[Point3]) -> Result<fif_core::PointCloudMap, Stri
         1.0,
     )
     .map_err(|e| e.to_string())
-}
-
-/// Writes `summary` as `out/summary.{csv,parquet}` and prints it as Markdown.
-pub fn write_summary(
-    summary: &mut fif_report::Table,
-    out: &std::path::Path,
-    digits: usize,
-) -> Result<(), String> {
-    summary.write(out, "summary").map_err(|e| e.to_string())?;
-    println!("{}", summary.to_markdown(digits));
-    Ok(())
 }
 
 /// The shipped GP file's source line for `n` (for the results page).

@@ -135,3 +135,15 @@ pub const GP_HYPERPARAMETERS: [(usize, f64, f64); 6] = [
     (120, 0.3654, 0.0538),
     (150, 0.3480, 0.0508),
 ];
+
+/// The paper's landmark counts of the warehouse map (Sec. VI-B, Fig. `exp_mapping`): r2-a20
+/// (reprojection error <= 2 px, triangulation angle >= 20 deg) and r1-a30.
+pub const WAREHOUSE_LANDMARKS: [(&str, f64); 2] = [("r2-a20", 3470.0), ("r1-a30", 1445.0)];
+
+/// The paper's landmark count of the set `name` (None when it reports none).
+pub fn warehouse_landmarks(name: &str) -> Option<f64> {
+    WAREHOUSE_LANDMARKS
+        .iter()
+        .find(|p| p.0 == name)
+        .map(|p| p.1)
+}

@@ -10,6 +10,7 @@
 //! computed once and shared by all field variants).
 
 use std::path::{Path, PathBuf};
+
 use std::sync::Arc;
 
 use fif_core::field::BuildOptions;
@@ -20,7 +21,7 @@ use fif_core::{
     PinholeCamera, Point3, PointCloudMap, Vector3, ViewCone, VisibilityModel,
 };
 use fif_plan::objective::{InformationObjective, ObjectiveMap};
-use fif_scene::{LineOfSight, Scene, TextureKind};
+use fif_scene::{Condition, LineOfSight, Scene};
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -141,14 +142,14 @@ impl MapVariant {
     }
 }
 
-/// A named landmark file of a planning config (the COLMAP export of `map_warehouse`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LandmarkSet {
-    /// The set's name (`r2-a20`).
-    pub name: String,
-    /// Its CSV (`x,y,z,view_x,view_y,view_z,...`).
-    pub path: PathBuf,
+/// The scene condition of a planning config by name (`dense`, `paper-like`).
+pub fn condition(name: &str) -> Result<Condition, String> {
+    Condition::parse(name).ok_or_else(|| {
+        format!(
+            "condition '{name}': expected one of {}",
+            Condition::ALL.map(Condition::name).join(", ")
+        )
+    })
 }
 
 /// The scene and a landmark set with the landmarks' average view directions.
@@ -156,6 +157,8 @@ pub struct LandmarkSet {
 pub struct PlanningWorld {
     /// The warehouse (shared by the maps' line-of-sight checks).
     pub scene: Arc<Scene>,
+    /// Its condition.
+    pub condition: Condition,
     /// Landmark positions (m).
     pub landmarks: Vec<Point3>,
     /// Unit average view direction per landmark (from the landmark towards the cameras that
@@ -163,66 +166,73 @@ pub struct PlanningWorld {
     pub views: Vec<Vector3>,
     /// The set's name (`r2-a20`, `r1-a30`, `stand-in`).
     pub name: String,
+    /// Whether the landmarks are a [`PlanningWorld::stand_in`] set, not COLMAP's.
+    pub stand_in: bool,
 }
 
 impl PlanningWorld {
-    /// The warehouse of `scene_seed` with the landmark CSV at `path` (columns `x,y,z,view_x,
-    /// view_y,view_z`, as written by the COLMAP mapping). Errors name the file.
-    pub fn load(scene_seed: u64, path: &Path, name: &str) -> Result<Self, String> {
+    /// The warehouse of `scene_seed` in `condition` with the landmark CSV at `path` (columns
+    /// `x,y,z,view_x,view_y,view_z`, as written by the COLMAP mapping). Errors name the file.
+    pub fn load(
+        condition: Condition,
+        scene_seed: u64,
+        path: &Path,
+        name: &str,
+    ) -> Result<Self, String> {
         let (landmarks, views) =
             fif_sim::files::read_landmarks_with_views(path).map_err(|e| e.to_string())?;
         Ok(Self {
-            scene: Arc::new(Scene::warehouse(scene_seed)),
+            scene: Arc::new(Scene::warehouse_with(scene_seed, condition)),
+            condition,
             landmarks,
             views,
             name: name.into(),
+            stand_in: false,
         })
     }
 
-    /// The worlds of named landmark files. A missing file is an error unless
-    /// `stand_in = Some((n, seed))`, which puts a loudly announced [`PlanningWorld::stand_in`]
-    /// under that name instead; the second list names the sets that are stand-ins.
-    pub fn load_sets(
+    /// The world of the landmark file `path`. A missing file is an error unless
+    /// `stand_in = Some((n, seed))`, which gives a loudly announced [`PlanningWorld::stand_in`]
+    /// under that name instead.
+    pub fn load_or_stand_in(
+        condition: Condition,
         scene_seed: u64,
-        sets: &[LandmarkSet],
+        path: &Path,
+        name: &str,
         stand_in: Option<(usize, u64)>,
-    ) -> Result<(Vec<Self>, Vec<String>), String> {
-        let (mut worlds, mut stand_ins) = (Vec::new(), Vec::new());
-        for LandmarkSet { name, path } in sets {
-            let name = name.as_str();
-            if path.exists() {
-                worlds.push(Self::load(scene_seed, path, name)?);
-            } else if let Some((n, seed)) = stand_in {
-                println!(
-                    "WARNING: {} not found: using a STAND-IN landmark set ({n} points on textured \
-                     surfaces) under the name '{name}' (allow_stand_in = true); these are NOT the \
-                     COLMAP landmarks",
-                    path.display()
-                );
-                let mut w = Self::stand_in(scene_seed, n, seed);
-                w.name = name.into();
-                stand_ins.push(name.to_string());
-                worlds.push(w);
-            } else {
-                return Err(format!(
-                    "landmark set '{name}': {} not found (run `just map-warehouse`, or set \
-                     allow_stand_in = true for a stand-in set)",
-                    path.display()
-                ));
-            }
+    ) -> Result<Self, String> {
+        if path.exists() {
+            return Self::load(condition, scene_seed, path, name);
         }
-        Ok((worlds, stand_ins))
+        let Some((n, seed)) = stand_in else {
+            return Err(format!(
+                "landmark set '{name}' ({}): {} not found (run `just map-warehouse`, or set \
+                 allow_stand_in = true for a stand-in set)",
+                condition.name(),
+                path.display()
+            ));
+        };
+        println!(
+            "WARNING: {} not found: using a STAND-IN landmark set ({n} points on feature-rich \
+             surfaces) under the name '{name}' (allow_stand_in = true); these are NOT the COLMAP \
+             landmarks",
+            path.display()
+        );
+        let mut w = Self::stand_in(condition, scene_seed, n, seed);
+        w.name = name.into();
+        Ok(w)
     }
 
     /// A stand-in landmark set for tests and for runs without a COLMAP map: `n` points on
-    /// textured (not plain) surfaces of the warehouse of `scene_seed`, hit by rays cast from
-    /// random free positions 1-4 m high at 0.5-15 m, each with the direction back to its ray's
-    /// origin as its view direction. Deterministic in `seed`.
-    pub fn stand_in(scene_seed: u64, n: usize, seed: u64) -> Self {
-        let scene = Scene::warehouse(scene_seed);
+    /// surfaces that are not feature-poor by construction ([`fif_scene::Texture::is_feature_poor`])
+    /// of the warehouse of `scene_seed` in `condition`, hit by rays cast from random free
+    /// positions 1-4 m high at 0.5-15 m, each with the direction back to its ray's origin as its
+    /// view direction. Deterministic in `seed`.
+    pub fn stand_in(condition: Condition, scene_seed: u64, n: usize, seed: u64) -> Self {
+        let scene = Scene::warehouse_with(scene_seed, condition);
         let bounds = scene
             .interior()
-            .unwrap_or_else(|| fif_scene::Aabb::new([0.0; 3], [50.0, 30.0, 9.0]));
+            .unwrap_or_else(|| fif_scene::Aabb::new([0.0; 3], fif_scene::WAREHOUSE_INTERIOR));
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         let (mut landmarks, mut views) = (Vec::with_capacity(n), Vec::with_capacity(n));
         let mut tries = 0usize;
@@ -248,7 +258,7 @@ impl PlanningWorld {
             let Some(hit) = scene.cast_ray(&o, &d, 0.0, 15.0) else {
                 continue;
             };
-            if hit.t < 0.5 || scene.texture(hit.surface).kind == TextureKind::Plain {
+            if hit.t < 0.5 || scene.texture(hit.surface).is_feature_poor() {
                 continue;
             }
             landmarks.push(Point3::from(hit.point));
@@ -256,9 +266,11 @@ impl PlanningWorld {
         }
         Self {
             scene: Arc::new(scene),
+            condition,
             landmarks,
             views,
             name: "stand-in".into(),
+            stand_in: true,
         }
     }
 }
@@ -435,7 +447,11 @@ fn world_hash(world: &PlanningWorld) -> String {
             bytes.extend_from_slice(&x.to_le_bytes());
         }
     }
-    content_hash(&[&bytes, &(world.scene.boxes().len() as u64).to_le_bytes()])
+    content_hash(&[
+        &bytes,
+        &(world.scene.boxes().len() as u64).to_le_bytes(),
+        world.condition.name().as_bytes(),
+    ])
 }
 
 /// `eps_FIM` of `metric` for the map family of `variant` (Sec. V-B): the mean metric at the
@@ -632,7 +648,7 @@ mod tests {
     #[test]
     fn fields_agree_with_the_point_cloud_selection_at_lattice_points() {
         // At a lattice point the lattice selection must admit exactly what the full check does.
-        let world = PlanningWorld::stand_in(3, 300, 1);
+        let world = PlanningWorld::stand_in(Condition::Dense, 3, 300, 1);
         assert_eq!(world.landmarks.len(), 300);
         let spec = MapBuildSpec {
             region_min: [10.0, 18.0, 1.0],

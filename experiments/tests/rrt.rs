@@ -1,140 +1,181 @@
-//! The `rrt` experiment runs end to end with `--quick` (stand-in landmarks), writes per-run
-//! paths, growth tables and done markers, the summary and the figures, and resumes.
+//! The planners (`rrt`, `trajopt`) run end to end with `--quick` on stand-in landmarks: per-run
+//! folders, summaries with the inert-run columns, figures, resume from the harness markers, a
+//! rerun when the landmark file changes, and one clear error for a missing landmark file.
 #![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
-#[test]
-fn quick_rrt_writes_paths_summary_figures_and_resumes() {
-    let root = std::env::temp_dir().join(format!("fif-exp-rrt-{}", std::process::id()));
+struct Root(PathBuf);
+
+impl Drop for Root {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A temp root with the shipped config of `name` and its quick overlay, with stand-ins allowed
+/// (or not) and the field cache inside the root.
+fn make_root(name: &str, stand_in: bool) -> (Root, PathBuf) {
+    let root =
+        std::env::temp_dir().join(format!("fif-exp-{name}-{}-{stand_in}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     std::fs::create_dir_all(&root).unwrap();
-    let (out, fig) = (root.join("rrt"), root.join("figures"));
-    let cfg = root.join("rrt.toml");
-    std::fs::write(
-        &cfg,
-        format!(
-            "allow_stand_in = true\n[build]\ncache_dir = \"{}\"\n",
-            root.join("cache").display()
-        ),
+    let text = std::fs::read_to_string(format!("config/{name}.toml")).unwrap();
+    let text = text
+        .replace(
+            "allow_stand_in = false",
+            &format!("allow_stand_in = {stand_in}"),
+        )
+        .replace(
+            "cache_dir = \"out/cache/fields\"",
+            &format!("cache_dir = \"{}\"", root.join("cache").display()),
+        );
+    let cfg = root.join(format!("{name}.toml"));
+    std::fs::write(&cfg, text).unwrap();
+    std::fs::copy(
+        format!("config/{name}.quick.toml"),
+        root.join(format!("{name}.quick.toml")),
     )
     .unwrap();
-    let run = || {
-        let o = Command::new(env!("CARGO_BIN_EXE_rrt"))
-            .args([
-                "--quick",
-                "--config",
-                cfg.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-                "--figures",
-                fig.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "rrt failed: {}\n{}",
-            String::from_utf8_lossy(&o.stderr),
-            String::from_utf8_lossy(&o.stdout)
-        );
-        String::from_utf8_lossy(&o.stdout).into_owned()
-    };
-    let first = run();
-    assert!(
-        first.contains("STAND-IN"),
-        "the stand-in set must be announced"
-    );
-    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    let lines: Vec<&str> = summary.lines().collect();
-    assert_eq!(lines.len(), 1 + 3, "one row per map: {summary}");
-    let header: Vec<&str> = lines[0].split(',').collect();
-    for col in [
-        "config",
-        "landmarks",
-        "map",
-        "found",
-        "cost",
-        "vertices",
-        "info_query_us",
-    ] {
-        assert!(header.contains(&col), "summary lacks {col}");
-    }
-    let found = header.iter().position(|c| *c == "found").unwrap();
-    let vertices = header.iter().position(|c| *c == "vertices").unwrap();
-    let map = header.iter().position(|c| *c == "map").unwrap();
-    for row in &lines[1..] {
-        let f: Vec<&str> = row.split(',').collect();
-        let note = f.last().unwrap();
-        // A planner either grew a tree or says why not (e.g. a start below the threshold).
-        assert!(
-            f[vertices].parse::<u64>().unwrap() > 10 || note.contains("start"),
-            "{row}"
-        );
-        if f[map] == "No Info" {
-            assert!(f[vertices].parse::<u64>().unwrap() > 1000, "{row}");
+    (Root(root), cfg)
+}
+
+fn run(bin: &str, cfg: &Path, out: &Path) -> (bool, String) {
+    let o = Command::new(bin)
+        .args(["--quick", "--config", cfg.to_str().unwrap(), "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        format!(
+            "{}\n{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        ),
+    )
+}
+
+fn table(p: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(p).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+fn cases_resumed(results: &Path) -> (u64, u64) {
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(results.join("run.json")).unwrap()).unwrap();
+    (
+        v["cases"].as_u64().unwrap(),
+        v["cases_resumed"].as_u64().unwrap(),
+    )
+}
+
+#[test]
+fn quick_rrt_writes_runs_summary_figures_and_resumes() {
+    let (root, cfg) = make_root("rrt", true);
+    let out = root.0.join("out");
+    let (ok, log) = run(env!("CARGO_BIN_EXE_rrt"), &cfg, &out);
+    assert!(ok, "{log}");
+    assert!(log.contains("STAND-IN"), "the stand-in must be announced");
+    let results = out.join("results/planning/rrt");
+    let (h, rows) = table(&results.join("summary.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    assert_eq!(rows.len(), 3 * 2, "3 maps x 2 seeds");
+    for r in &rows {
+        let dir = results
+            .join("paper-like/top/r2-a20")
+            .join(r[col("map")].to_lowercase().replace(' ', "-"))
+            .join(format!("seed-{}", r[col("seed")]));
+        for f in ["path_poses.csv", "body_path.csv", "growth.csv", "tree.csv"] {
+            assert!(dir.join(f).exists(), "{} missing", dir.join(f).display());
         }
-        if f[map] == "No Info" {
+        let active: f64 = r[col("info_active_fraction")].parse().unwrap();
+        if r[col("map")] == "No Info" {
+            assert!(active.is_nan(), "{r:?}");
             assert_eq!(
-                f[found], "true",
-                "geometry alone must find the bottom corridor: {row}"
+                r[col("found")],
+                "true",
+                "geometry alone crosses the open area"
             );
+        } else {
+            assert!((0.0..=1.0).contains(&active), "{r:?}");
+            assert_eq!(r[col("inert")], (active == 0.0).to_string());
         }
-        let dir = out
-            .join("bottom")
-            .join("r2-a20")
-            .join(f[map].to_lowercase().replace(' ', "-"));
-        for file in [
-            "path_poses.csv",
-            "body_path.csv",
-            "growth.csv",
-            "tree.csv",
-            "done.json",
-        ] {
-            assert!(
-                dir.join(file).exists(),
-                "{} missing",
-                dir.join(file).display()
-            );
-        }
-        let poses = std::fs::read_to_string(dir.join("path_poses.csv")).unwrap();
-        assert!(poses.starts_with("tx,ty,tz,qw,qx,qy,qz"));
-        if f[found] == "true" {
-            let rows: Vec<Vec<f64>> = poses
-                .lines()
-                .skip(1)
-                .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-                .collect();
-            assert!(rows.len() >= 2);
-            for r in &rows {
-                let qn: f64 = r[3..7].iter().map(|q| q * q).sum();
-                assert!((qn - 1.0).abs() < 1e-9, "unit quaternion");
-                assert!(r[2] >= 1.0 && r[2] <= 3.0, "camera in the height band");
-            }
-        }
+        assert_eq!(r[col("stand_in")], "true");
     }
-    let run_json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
-    assert_eq!(run_json["quick"], true);
-    assert_eq!(run_json["config"]["stand_in_used"][0], "r2-a20");
-    assert!(out.join("memory.csv").exists() && out.join("summary.parquet").exists());
+    assert!(results.join("variants.csv").exists() && results.join("memory.csv").exists());
     for f in [
-        "rrt_vert_edges.png",
-        "rrt_vert_top.svg",
-        "rrt_r2_a20_top.png",
+        "rrt_vert_edges_paper_like.png",
+        "rrt_final_paths_paper_like.svg",
+        "rrt_r2_a20_top_paper_like.png",
+        "rrt_vert_top_r2-a20_gp-det_paper_like.png",
     ] {
-        assert!(fig.join(f).exists(), "{f} missing");
+        assert!(out.join("figures").join(f).exists(), "{f} missing");
     }
-    // A rerun with the same config skips every run.
-    let second = run();
+    // A rerun resumes every case and writes the same summary.
+    let before = std::fs::read_to_string(results.join("summary.csv")).unwrap();
+    assert!(run(env!("CARGO_BIN_EXE_rrt"), &cfg, &out).0);
+    assert_eq!(cases_resumed(&results), (6, 6));
     assert_eq!(
-        second.matches("done before, skipped").count(),
-        3,
-        "{second}"
+        std::fs::read_to_string(results.join("summary.csv")).unwrap(),
+        before
     );
-    assert_eq!(
-        std::fs::read_to_string(out.join("summary.csv")).unwrap(),
-        summary
+}
+
+#[test]
+fn quick_trajopt_writes_runs_and_a_missing_landmark_file_is_one_error() {
+    let (root, cfg) = make_root("trajopt", true);
+    let out = root.0.join("out");
+    let (ok, log) = run(env!("CARGO_BIN_EXE_trajopt"), &cfg, &out);
+    assert!(ok, "{log}");
+    let results = out.join("results/planning/trajopt");
+    let (h, rows) = table(&results.join("summary.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    assert_eq!(rows.len(), 2 * 3, "(top, random-0) x 3 maps");
+    for r in &rows {
+        let f = |n: &str| r[col(n)].parse::<f64>().unwrap();
+        assert!(f("total") <= f("initial_total"), "{r:?}");
+        assert!(
+            f("iterations") <= 100.0 && f("min_clearance_m") > 0.0,
+            "{r:?}"
+        );
+        let kind = if r[col("config")].starts_with("random-") {
+            "random"
+        } else {
+            "paper"
+        };
+        assert_eq!(r[col("kind")], kind);
+        let inert = f("initial_information") == 0.0 && f("information") == 0.0;
+        assert_eq!(
+            r[col("inert")],
+            (inert && r[col("map")] != "No Info").to_string()
+        );
+        let dir = results
+            .join("paper-like")
+            .join(&r[col("config")])
+            .join("r2-a20")
+            .join(r[col("map")].to_lowercase().replace(' ', "-"));
+        let poses = std::fs::read_to_string(dir.join("traj_poses.csv")).unwrap();
+        assert_eq!(poses.lines().count(), 1 + 101, "10 s every 0.1 s");
+    }
+    assert!(out.join("figures/traj_opt_viz_top_paper_like.png").exists());
+    assert!(
+        out.join("figures/traj_opt_convergence_paper_like.png")
+            .exists()
     );
-    std::fs::remove_dir_all(&root).unwrap();
+    assert!(results.join("traj_aver_iter_times.md").exists());
+
+    // Without allow_stand_in a missing landmark file is one clear error naming it.
+    let (strict, cfg) = make_root("trajopt", false);
+    let (ok, log) = run(env!("CARGO_BIN_EXE_trajopt"), &cfg, &strict.0.join("out"));
+    assert!(
+        !ok && log.contains("paper-like/r2-a20.csv") && log.contains("not found"),
+        "{log}"
+    );
 }

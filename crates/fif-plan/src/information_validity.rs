@@ -22,6 +22,7 @@ pub struct InformationValidity<'a, P> {
     mount: CameraMount,
     info_ns: AtomicU64,
     info_n: AtomicU64,
+    info_rejected: AtomicU64,
 }
 
 impl<'a, P: InformationMap> InformationValidity<'a, P> {
@@ -39,6 +40,7 @@ impl<'a, P: InformationMap> InformationValidity<'a, P> {
             mount,
             info_ns: AtomicU64::new(0),
             info_n: AtomicU64::new(0),
+            info_rejected: AtomicU64::new(0),
         }
     }
 
@@ -57,6 +59,17 @@ impl<'a, P: InformationMap> InformationValidity<'a, P> {
         let n = self.info_n.load(Ordering::Relaxed);
         let us = self.info_ns.load(Ordering::Relaxed) as f64 / 1e3 / n.max(1) as f64;
         (n, if n > 0 { us } else { f64::NAN })
+    }
+
+    /// How often the information term decided: the share of the states that passed the
+    /// clearance check and were then refused by the threshold (NaN before the first query).
+    /// Zero means the term never acted in this run (the run is the geometry-only planner's).
+    pub fn info_active_fraction(&self) -> f64 {
+        let n = self.info_n.load(Ordering::Relaxed);
+        if n == 0 {
+            return f64::NAN;
+        }
+        self.info_rejected.load(Ordering::Relaxed) as f64 / n as f64
     }
 
     /// The objective's value / threshold at the camera pose of `s` (see
@@ -111,6 +124,9 @@ impl<P: InformationMap + Sync> StateValidity for InformationValidity<'_, P> {
         self.info_ns
             .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
         self.info_n.fetch_add(1, Ordering::Relaxed);
+        if !ok {
+            self.info_rejected.fetch_add(1, Ordering::Relaxed);
+        }
         ok
     }
 }
@@ -160,5 +176,37 @@ mod tests {
             path_clearance(&path[..1], 0.05, |p| 1.0 - p.x),
             f64::INFINITY
         );
+    }
+
+    #[test]
+    fn the_active_fraction_counts_the_states_the_threshold_refused() {
+        use crate::objective::ObjectiveMap;
+        use fif_core::{AllLandmarks, Metric, PinholeCamera, Point3, PointCloudMap};
+        // Landmarks ahead along +x: a camera at yaw 0 sees them, at yaw pi it sees none.
+        let landmarks: Vec<Point3> = (0..40)
+            .map(|i| Point3::new(4.0, 0.1 * (i % 7) as f64 - 0.3, 0.1 * (i % 5) as f64))
+            .collect();
+        let pc =
+            PointCloudMap::new(landmarks, PinholeCamera::default(), AllLandmarks, 1.0).unwrap();
+        let mount = CameraMount::default();
+        let ahead = mount.camera_pose_level(&Vector3::zeros(), 0.0);
+        let raw = Metric::Trace.eval(&pc, &ahead).unwrap();
+        let objective = InformationObjective::new(
+            ObjectiveMap::PointCloud(Box::new(pc)),
+            Some(Metric::Trace),
+            0.5 * raw,
+        );
+        let esdf = Esdf::from_fn([-2.0; 3], [2.0; 3], 0.5, |_| 10.0).unwrap();
+        let v = InformationValidity::new(&esdf, 1.0, &objective, mount);
+        assert!(v.info_active_fraction().is_nan());
+        let p = Vector3::zeros();
+        assert!(v.is_valid(&p, 0.0));
+        assert!(!v.is_valid(&p, std::f64::consts::PI));
+        assert!(v.is_valid(&p, 0.0));
+        assert!(!v.is_valid(&p, std::f64::consts::PI));
+        assert_eq!(v.info_active_fraction(), 0.5);
+        // Outside the ESDF the clearance refuses first: the information term is not asked.
+        assert!(!v.is_valid(&Vector3::new(5.0, 0.0, 0.0), 0.0));
+        assert_eq!(v.info_queries().0, 4);
     }
 }

@@ -53,10 +53,26 @@ pub trait Experiment: Sized {
 
     /// The cases of `config`, in a fixed order (shards and tables follow it).
     fn cases(config: &Self::Config) -> Result<Vec<Self::Case>>;
+    /// The cases of `config` under the output `layout`: for an experiment whose cases are the
+    /// results of another (the localization of planned runs). Defaults to [`Experiment::cases`].
+    fn cases_at(config: &Self::Config, _layout: &Layout) -> Result<Vec<Self::Case>> {
+        Self::cases(config)
+    }
+    /// Files the result of `case` depends on besides the config (another stage's outputs, such
+    /// as a landmark set): their contents are part of the case's resume key, so a case reruns
+    /// when they change. Defaults to none.
+    fn case_inputs(_case: &Self::Case, _layout: &Layout) -> Vec<std::path::PathBuf> {
+        Vec::new()
+    }
     /// A short unique name of `case` (`--only` takes it; its marker file is named after it).
     fn case_id(case: &Self::Case) -> String;
     /// The shared set-up.
     fn setup(config: &Self::Config) -> Result<Self::Setup>;
+    /// The shared set-up of a run under the output `layout` (for set-ups that read another
+    /// experiment's results). Defaults to [`Experiment::setup`].
+    fn setup_at(config: &Self::Config, _layout: &Layout) -> Result<Self::Setup> {
+        Self::setup(config)
+    }
     /// Runs one case.
     fn run(case: &Self::Case, ctx: &Ctx<'_, Self>) -> Result<Vec<Self::Row>>;
     /// The tables made from all rows (in case order), written to the results folder.
@@ -126,7 +142,7 @@ impl<'a, E: Experiment> Ctx<'a, E> {
     /// The shared set-up (made by [`Experiment::setup`] on the first call).
     pub fn setup(&self) -> Result<&E::Setup> {
         self.setup
-            .get_or_init(|| E::setup(self.config).map_err(|e| e.to_string()))
+            .get_or_init(|| E::setup_at(self.config, self.layout).map_err(|e| e.to_string()))
             .as_ref()
             .map_err(|e| HarnessError::Experiment(e.clone()))
     }

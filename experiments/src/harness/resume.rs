@@ -22,6 +22,20 @@ pub fn case_key<C: Serialize>(config_toml: &str, case: &C) -> Result<String> {
     ]))
 }
 
+/// `config_toml` followed by the content hash of each of `inputs` (`missing` for a file that
+/// does not exist): the text a case key is made of when the case reads other stages' outputs.
+pub fn with_inputs(config_toml: &str, inputs: &[PathBuf]) -> String {
+    let mut s = config_toml.to_string();
+    for p in inputs {
+        let h = std::fs::read(p).map_or_else(
+            |_| "missing".to_string(),
+            |b| fif_core::hash::content_key(&[&b]),
+        );
+        s.push_str(&format!("\n# input {}: {h}", p.display()));
+    }
+    s
+}
+
 #[derive(Serialize)]
 struct Wrapped<'a, C> {
     case: &'a C,
@@ -96,6 +110,21 @@ pub fn store<R: Serialize + Clone>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_changed_input_file_changes_the_key_and_an_unchanged_one_does_not() {
+        let dir = crate::testdir::TestDir::new("resume-inputs");
+        let f = dir.path().join("landmarks.csv");
+        let key = || case_key(&with_inputs("a = 1", std::slice::from_ref(&f)), &"c").unwrap();
+        let missing = key();
+        std::fs::write(&f, "x,y,z\n1,2,3\n").unwrap();
+        let first = key();
+        assert_ne!(missing, first);
+        assert_eq!(first, key());
+        std::fs::write(&f, "x,y,z\n1,2,4\n").unwrap();
+        assert_ne!(first, key());
+        assert_eq!(with_inputs("a = 1", &[]), "a = 1");
+    }
 
     #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
     struct Row {

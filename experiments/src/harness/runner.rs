@@ -35,7 +35,7 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         (None, false) => Layout::repository(),
     };
     let ctx = Ctx::<E>::new(&loaded.config, &layout, args.quick);
-    let cases = E::cases(&loaded.config)?;
+    let cases = E::cases_at(&loaded.config, &layout)?;
     let ids: Vec<String> = cases.iter().map(E::case_id).collect();
     for o in &args.only {
         if !ids.contains(o) {
@@ -52,7 +52,10 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     let state = layout.state(E::NAME);
     let bar = crate::progress(chosen.len(), E::NAME);
     let one = |k: usize| -> Result<(Vec<E::Row>, f64, bool)> {
-        let key = resume::case_key(&loaded.toml, &cases[k])?;
+        let key = resume::case_key(
+            &resume::with_inputs(&loaded.toml, &E::case_inputs(&cases[k], &layout)),
+            &cases[k],
+        )?;
         let out = match resume::load::<E::Row>(&state, &ids[k], &key) {
             Some(stored) => (stored.rows, stored.seconds, true),
             None => {

@@ -1,221 +1,498 @@
-//! The planning section of the results page (Section VI-B): landmarks, memory, localization
-//! failure rates beside the paper's Table `tb:rrt_fail_rate`, planning time.
+//! The planning section of the results page (Section VI-B), per scene condition: the maps'
+//! landmark counts, the calibration rule, the RRT* failure rates with 95 % intervals beside the
+//! paper's Table `tb:rrt_fail_rate`, inert runs, and one rule per planning claim of the paper.
+//! Every rule was written before the run (issue 16): a difference "reproduced" only where its
+//! 95 % cluster-bootstrap interval lies entirely on the paper's side of zero, "not reproduced"
+//! where it lies entirely on the other side, "inconclusive" where it holds zero.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use fif_report::Table;
-use fif_report::table::format_number;
 
-use super::{load, run_line, verdict};
-use crate::paper::RRT_FAIL_RATE as PAPER_RRT_FAIL;
+use super::run_line;
+use crate::interval::{Interval, RunCount, difference, rate};
+use crate::paper::{RRT_FAIL_RATE, warehouse_landmarks};
 use crate::planning::MapVariant;
 
-/// The map slugs in the paper's column order.
-fn planning_maps() -> Vec<String> {
-    MapVariant::PAPER.iter().map(|l| slug(l)).collect()
-}
+const RESAMPLES: usize = 4000;
+const SEED: u64 = 16;
 
-/// Column `name` of `t` as strings, or empty.
 fn strs(t: &Table, name: &str) -> Vec<String> {
     t.str_column(name).unwrap_or_default()
 }
 
-/// Column `name` of `t` as numbers, or empty.
 fn nums(t: &Table, name: &str) -> Vec<f64> {
     t.f64_column(name).unwrap_or_default()
 }
 
-/// The folder name of a map label (the label itself when it is not a map variant's).
-fn slug(label: &str) -> String {
-    MapVariant::parse(label).map_or_else(|_| label.to_string(), |v| v.slug())
+/// One localized run of `localization.csv`.
+struct Run {
+    planner: String,
+    condition: String,
+    config: String,
+    landmarks: String,
+    map: String,
+    count: RunCount,
 }
 
-/// Pooled failure rate (%) of the localization rows of `planner` whose map satisfies `pick`.
-fn pooled_failure(loc: &Table, planner: &str, pick: &dyn Fn(&str) -> bool) -> Option<f64> {
-    let (p, m) = (strs(loc, "planner"), strs(loc, "map"));
-    let (v, f) = (nums(loc, "views"), nums(loc, "failures"));
-    let (mut views, mut fails) = (0.0, 0.0);
-    for i in 0..p.len().min(m.len()).min(v.len()).min(f.len()) {
-        if p[i] == planner && pick(&m[i]) {
-            views += v[i];
-            fails += f[i];
-        }
-    }
-    (views > 0.0).then(|| 100.0 * fails / views)
+fn load_runs(dir: &Path) -> Option<Vec<Run>> {
+    let t = Table::read_csv(&dir.join("planning").join("localization.csv")).ok()?;
+    let cond = t.str_column("condition").ok()?;
+    let (p, c, l, m) = (
+        strs(&t, "planner"),
+        strs(&t, "config"),
+        strs(&t, "landmarks"),
+        strs(&t, "map"),
+    );
+    let (v, f) = (nums(&t, "views"), nums(&t, "failures"));
+    Some(
+        (0..cond.len())
+            .map(|i| Run {
+                planner: p[i].clone(),
+                condition: cond[i].clone(),
+                config: c[i].clone(),
+                landmarks: l[i].clone(),
+                map: m[i].clone(),
+                count: RunCount {
+                    failures: f[i] as u64,
+                    views: v[i] as u64,
+                },
+            })
+            .collect(),
+    )
 }
 
-/// Section VI-B: planning, localization failures, planning time and memory.
+fn pick(runs: &[Run], f: &dyn Fn(&Run) -> bool) -> Vec<RunCount> {
+    runs.iter().filter(|r| f(r)).map(|r| r.count).collect()
+}
+
+fn is_info(map: &str) -> bool {
+    map != "No Info"
+}
+
+fn is_field(map: &str) -> bool {
+    map.starts_with("GP-") || map.starts_with("Quad-")
+}
+
+/// Section VI-B.
 pub fn section(dir: &Path) -> Result<String, String> {
     let mut s = String::from("## Planning in the warehouse (Section VI-B)\n\n");
     s.push_str(
-        "Our procedural warehouse replaces the paper's Unreal scene, our ray caster its renderer, and\n\
-         COLMAP (pycolmap 4.2.1) maps it from known poses and localizes the planned views. Pipeline:\n\
-         `just map-warehouse`, `just rrt`, `just trajopt`, `just plan-eval` (or `just reproduce`).\n\n",
+        "Our procedural warehouse replaces the paper's Unreal scene in two conditions: `paper-like`\n\
+         (plain walls, ceiling and concrete floor, texture on the cargo, 5 m aisles for the paper's\n\
+         2 m robot radius, a survey of forward-looking passes; frozen before any information-aware\n\
+         planner ran) and `dense` (noise texture on every surface, 3 m aisles, 0.8 m radius).\n\
+         COLMAP (pycolmap 4.2.1, one thread) maps each from known poses and localizes the planned\n\
+         views; a view fails when it is not accepted (30 inliers, ratio 0.25) or is off by more than\n\
+         0.5 m / 10 deg. Pipeline: `just map-warehouse`, `just rrt`, `just trajopt`, `just plan-eval`.\n\n",
     );
-    landmarks_and_memory(dir, &mut s);
-    let loc = Table::read_csv(&dir.join("planning").join("localization.csv")).ok();
-    failure_rates(dir, loc.as_ref(), &mut s);
-    trajopt_times(dir, &mut s);
-    query_time_claim(dir, &mut s);
-    failure_claims(loc.as_ref(), &mut s);
+    warehouse(dir, &mut s);
+    let Some(runs) = load_runs(dir) else {
+        s.push_str(
+            "_The localization of the planned runs has not been run on this protocol (no \
+             `results/planning/localization.csv` with a `condition` column)._\n\n",
+        );
+        return Ok(s);
+    };
+    let mut conds: Vec<String> = runs.iter().map(|r| r.condition.clone()).collect();
+    conds.sort();
+    conds.dedup();
+    for cond in &conds {
+        let _ = writeln!(s, "### Condition `{cond}`\n");
+        let here: Vec<&Run> = runs.iter().filter(|r| &r.condition == cond).collect();
+        let owned: Vec<Run> = here
+            .iter()
+            .map(|r| Run {
+                planner: r.planner.clone(),
+                condition: r.condition.clone(),
+                config: r.config.clone(),
+                landmarks: r.landmarks.clone(),
+                map: r.map.clone(),
+                count: r.count,
+            })
+            .collect();
+        rrt_table(dir, cond, &owned, &mut s);
+        calibration(cond, &owned, &mut s);
+        claims(dir, cond, &owned, &mut s);
+    }
+    s.push_str(&run_line(&dir.join("planning"), "rrt"));
     s.push('\n');
+    s.push_str(&run_line(&dir.join("planning"), "trajopt"));
+    s.push('\n');
+    s.push_str(&run_line(dir, "planning"));
+    s.push_str("\n\n");
     Ok(s)
 }
 
-/// The landmark sets' table and the maps' memory.
-fn landmarks_and_memory(dir: &Path, s: &mut String) {
-    // Landmarks and memory.
-    match load(dir, "warehouse") {
-        Some(t) => {
-            s.push_str("### Landmarks (Table `tb:plan_sim_spec`, right part)\n\n");
-            s.push_str(&t.to_markdown(1));
-            s.push('\n');
-            s.push_str(&run_line(dir, "warehouse"));
-            s.push_str("\n\n");
-        }
-        None => s.push_str("Warehouse not mapped yet (`just map-warehouse`).\n\n"),
-    }
-    if let Ok(t) = Table::read_csv(&dir.join("planning").join("rrt").join("memory.csv")) {
-        s.push_str("### Memory (Table `tb:plan_sim_spec`, left part; paper at 1 m voxels: Q-I 108 MB, Q-T 3 MB, GP-I 578 MB, GP-T 17 MB; ESDF 0.1 m 485 MB)\n\n");
-        s.push_str(&t.to_markdown(2));
-        s.push_str("\n\n");
-    }
-}
-
-/// Table `tb:rrt_fail_rate`: ours beside the paper's, then every localized run.
-fn failure_rates(dir: &Path, loc: Option<&Table>, s: &mut String) {
-    // Localization failure rates.
-    match loc {
-        Some(loc) => {
-            s.push_str(
-                "### Localization failure rate of the RRT* paths (Table `tb:rrt_fail_rate`)\n\n",
-            );
-            s.push_str("Failure: not registered, or error above 0.5 m / 10 deg. Ours, then the paper's in parentheses (X: RRT* found no path; -: not run here).\n\n");
-            s.push_str("| set | cfg. |");
-            let planning_maps = planning_maps();
-            for m in &planning_maps {
-                let _ = write!(s, " {m} |");
-            }
-            s.push_str("\n|---|---|");
-            s.push_str(&"---:|".repeat(planning_maps.len()));
-            s.push('\n');
-            let (p, c, l, m, r) = (
-                strs(loc, "planner"),
-                strs(loc, "config"),
-                strs(loc, "landmarks"),
-                strs(loc, "map"),
-                nums(loc, "failure_rate_pct"),
-            );
-            let views = nums(loc, "views");
-            for (set, cfg, paper) in PAPER_RRT_FAIL {
-                let _ = write!(s, "| {set} | {cfg} |");
-                for (k, map) in planning_maps.iter().enumerate() {
-                    let ours = (0..p.len().min(r.len()))
-                        .find(|&i| {
-                            p[i] == "rrt" && c[i] == cfg && l[i] == set && slug(&m[i]) == *map
-                        })
-                        .map(|i| {
-                            if views.get(i).is_some_and(|v| *v > 0.0) {
-                                format!("{:.0}%", r[i])
-                            } else {
-                                "X".to_string()
-                            }
-                        })
-                        .unwrap_or_else(|| "-".into());
-                    let theirs = paper[k].map_or("X".to_string(), |v| format!("{v:.0}%"));
-                    let _ = write!(s, " {ours} ({theirs}) |");
-                }
-                s.push('\n');
-            }
-            s.push('\n');
-            s.push_str("All localized runs (both planners):\n\n");
-            s.push_str(&loc.to_markdown(3));
-            s.push('\n');
-            s.push_str(&run_line(dir, "planning"));
-            s.push_str("\n\nFigures: `figures/rrt_loc_acc_{pos,rot}.png`, `figures/traj_opt_acc_{pos,rot}.png` (cumulative error), `figures/rrt_vert_edges.png`, `figures/rrt_vert_top.png`, `figures/rrt_r2_a20_top.png`, `figures/traj_opt_viz.png`.\n\n");
-        }
-        None => s.push_str("Planned motions not localized yet (`just plan-eval`).\n\n"),
-    }
-}
-
-/// Table `tb:traj_aver_iter_times`.
-fn trajopt_times(dir: &Path, s: &mut String) {
-    // Trajectory optimisation iterations and time.
-    if let Ok(t) = Table::read_csv(
-        &dir.join("planning")
-            .join("trajopt")
-            .join("traj_aver_iter_times.csv"),
-    ) {
-        s.push_str("### Trajectory optimisation: iterations and time (Table `tb:traj_aver_iter_times`)\n\n");
-        s.push_str("Paper (r2-a20 / r1-a30, mean iterations and seconds): No Info 59.0 / 0.057 and 59.0 / 0.054; PC-det 12.8 / 44.49 and 9.0 / 12.68; PC-trace 17.5 / 65.74 and 16.3 / 31.10; GP-det 100.0 / 1.35 and 62.5 / 0.99; GP-trace 99.0 / 0.39 and 93.8 / 0.40; Quad-det 85.8 / 0.35 and 61.8 / 0.26; Quad-trace 90.8 / 0.13 and 79.0 / 0.12.\n\n");
-        s.push_str(&t.to_markdown(3));
-        s.push_str("\n\n");
-    }
-}
-
-/// The planning-time claim: the fields' information queries against the point cloud's.
-fn query_time_claim(dir: &Path, s: &mut String) {
-    let f = |v: f64| format_number(v, 2);
-    // Verdicts.
-    s.push_str("### Claims\n\n");
-    let rrt = Table::read_csv(&dir.join("planning").join("rrt").join("summary.csv")).ok();
-    let mean_us = |pick: &dyn Fn(&str) -> bool| -> Option<f64> {
-        let t = rrt.as_ref()?;
-        let (m, us) = (strs(t, "map"), nums(t, "info_query_us"));
-        let v: Vec<f64> = (0..m.len().min(us.len()))
-            .filter(|&i| pick(&slug(&m[i])) && us[i].is_finite() && us[i] > 0.0)
-            .map(|i| us[i])
-            .collect();
-        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+fn warehouse(dir: &Path, s: &mut String) {
+    let Ok(t) = Table::read_csv(&dir.join("warehouse").join("summary.csv")) else {
+        s.push_str("_The warehouse has not been mapped (`just map-warehouse`)._\n\n");
+        return;
     };
-    match (
-        mean_us(&|m| m.starts_with("pc-")),
-        mean_us(&|m| m.starts_with("gp-")),
-        mean_us(&|m| m.starts_with("quad-")),
-    ) {
-        (Some(pc), Some(gp), Some(q)) => {
-            let _ = writeln!(
-                s,
-                "- **FIF at least an order of magnitude faster than the point cloud at planning time** (rule: mean information query time in RRT*, PC / FIF >= 10 for both GP and quadratic): PC {} us, GP {} us ({}x), quadratic {} us ({}x): {}.",
-                f(pc),
-                f(gp),
-                f(pc / gp),
-                f(q),
-                f(pc / q),
-                verdict(pc / gp >= 10.0 && pc / q >= 10.0)
-            );
-        }
-        _ => s.push_str("- FIF vs point cloud query time: RRT* not run yet.\n"),
+    let (c, set, n, share) = (
+        strs(&t, "condition"),
+        strs(&t, "set"),
+        nums(&t, "landmarks"),
+        nums(&t, "share_of_first"),
+    );
+    let (views, colmap) = (nums(&t, "views"), nums(&t, "colmap_s"));
+    s.push_str("| condition | set | landmarks | paper | share of r2-a20 | views | COLMAP s |\n");
+    s.push_str("|---|---|---|---|---|---|---|\n");
+    for i in 0..c.len().min(set.len()).min(n.len()) {
+        let paper = warehouse_landmarks(&set[i]).map_or("-".into(), |p| format!("{p:.0}"));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.0} | {paper} | {:.0} % | {:.0} | {:.0} |",
+            c[i],
+            set[i],
+            n[i],
+            100.0 * share.get(i).copied().unwrap_or(f64::NAN),
+            views.get(i).copied().unwrap_or(f64::NAN),
+            colmap.get(i).copied().unwrap_or(f64::NAN),
+        );
+    }
+    // The target of issue 16 for the paper-like map, fixed before the calibration.
+    let find = |cond: &str, name: &str| {
+        (0..c.len())
+            .find(|&i| c[i] == cond && set[i] == name)
+            .map(|i| n[i])
+    };
+    if let (Some(a), Some(b)) = (find("paper-like", "r2-a20"), find("paper-like", "r1-a30")) {
+        let met = (2500.0..=5000.0).contains(&a) && (0.3..=0.6).contains(&(b / a));
+        let _ = writeln!(
+            s,
+            "\nTarget for the paper-like map (r2-a20 within 2,500-5,000 points, r1-a30 within 30-60 % \
+             of it): {a:.0} points and {:.0} %: **{}**. Top views: `figures/exp_mapping_paper_like.png`, \
+             `figures/exp_mapping.png`.\n",
+            100.0 * b / a,
+            if met { "met" } else { "not met" }
+        );
     }
 }
 
-/// The failure-rate claims of both planners.
-fn failure_claims(loc: Option<&Table>, s: &mut String) {
-    let f = |v: f64| format_number(v, 2);
-    if let Some(loc) = loc {
-        for planner in ["rrt", "trajopt"] {
-            let none = pooled_failure(loc, planner, &|m| slug(m) == "no-info");
-            let info = pooled_failure(loc, planner, &|m| slug(m) != "no-info");
-            if let (Some(a), Some(b)) = (none, info) {
-                let _ = writeln!(
-                    s,
-                    "- **Considering information lowers the failure rate** ({planner}; rule: pooled failure rate over all runs with information < No Info): {} % vs {} %: {}.",
-                    f(b),
-                    f(a),
-                    verdict(b < a)
-                );
-            }
+fn paper_rrt(landmarks: &str, config: &str, map: &str) -> String {
+    let col = MapVariant::PAPER.iter().position(|m| *m == map);
+    RRT_FAIL_RATE
+        .iter()
+        .find(|r| r.0 == landmarks && r.1 == config)
+        .and_then(|r| col.map(|c| r.2[c]))
+        .map_or("-".into(), |v| v.map_or("X".into(), |x| format!("{x:.0}")))
+}
+
+fn no_path(dir: &Path, cond: &str, lm: &str, config: &str, map: &str) -> (usize, usize) {
+    let Ok(t) = Table::read_csv(&dir.join("planning").join("rrt").join("summary.csv")) else {
+        return (0, 0);
+    };
+    let (c, l, g, m, f) = (
+        strs(&t, "condition"),
+        strs(&t, "landmarks"),
+        strs(&t, "config"),
+        strs(&t, "map"),
+        strs(&t, "found"),
+    );
+    let sel: Vec<usize> = (0..c.len())
+        .filter(|&i| {
+            c[i] == cond
+                && (lm.is_empty() || l[i] == lm)
+                && (config.is_empty() || g[i] == config)
+                && m[i] == map
+        })
+        .collect();
+    let none = sel.iter().filter(|&&i| f[i] != "true").count();
+    (none, sel.len())
+}
+
+fn rrt_table(dir: &Path, cond: &str, runs: &[Run], s: &mut String) {
+    let rrt: Vec<&Run> = runs.iter().filter(|r| r.planner == "rrt").collect();
+    if rrt.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "RRT* failure rate (%, pooled over seeds, [95 % cluster-bootstrap interval over runs]; \
+         `X n/m`: n of m seeds found no path, the paper's X, which in the authors' script means no \
+         exact solution; paper's value after `/`):\n"
+    );
+    let maps: Vec<&str> = MapVariant::PAPER
+        .iter()
+        .copied()
+        .filter(|m| rrt.iter().any(|r| r.map == *m))
+        .collect();
+    let _ = writeln!(s, "| landmarks | config | {} |", maps.join(" | "));
+    let _ = writeln!(s, "|---|---|{}", "---|".repeat(maps.len()));
+    let mut cells: Vec<(String, String)> = Vec::new();
+    for r in &rrt {
+        let k = (r.landmarks.clone(), r.config.clone());
+        if !cells.contains(&k) {
+            cells.push(k);
         }
-        let gp = pooled_failure(loc, "trajopt", &|m| slug(m).starts_with("gp-"));
-        let pc = pooled_failure(loc, "trajopt", &|m| slug(m).starts_with("pc-"));
-        if let (Some(g), Some(p)) = (gp, pc) {
+    }
+    for (i, (lm, cfg)) in cells.iter().enumerate() {
+        let _ = write!(s, "| {lm} | {cfg} |");
+        for (j, m) in maps.iter().enumerate() {
+            let c: Vec<RunCount> = rrt
+                .iter()
+                .filter(|r| &r.landmarks == lm && &r.config == cfg && r.map == *m)
+                .map(|r| r.count)
+                .collect();
+            let iv = rate(&c, RESAMPLES, SEED + (i * 16 + j) as u64);
+            let (x, n) = no_path(dir, cond, lm, cfg, m);
+            let xs = if x > 0 {
+                format!(" X {x}/{n}")
+            } else {
+                String::new()
+            };
+            let _ = write!(s, " {}{xs} / {} |", iv.show(0), paper_rrt(lm, cfg, m));
+        }
+        s.push('\n');
+    }
+    s.push('\n');
+}
+
+fn calibration(cond: &str, runs: &[Run], s: &mut String) {
+    if cond != "paper-like" {
+        return;
+    }
+    let mut configs: Vec<String> = runs
+        .iter()
+        .filter(|r| r.planner == "rrt")
+        .map(|r| r.config.clone())
+        .collect();
+    configs.dedup();
+    configs.sort();
+    configs.dedup();
+    let high = configs
+        .iter()
+        .filter(|c| {
+            let v = pick(runs, &|r| {
+                r.planner == "rrt" && &r.config == *c && r.map == "No Info"
+            });
+            crate::interval::pooled(&v) >= 40.0
+        })
+        .count();
+    let _ = writeln!(
+        s,
+        "Calibration rule (fixed before the information-aware runs): No Info fails at least 40 % of \
+         its views in at least two of the three RRT* settings: {high} of {}: **{}**.\n",
+        configs.len(),
+        if high >= 2 { "met" } else { "not met" }
+    );
+}
+
+fn claim_line(s: &mut String, claim: &str, iv: Interval) {
+    let _ = writeln!(
+        s,
+        "| {claim} | {} | {} |",
+        iv.show(1),
+        iv.verdict_positive()
+    );
+}
+
+fn claims(dir: &Path, cond: &str, runs: &[Run], s: &mut String) {
+    s.push_str(
+        "| claim (difference in percentage points; > 0 is the paper's side) | ours [95 % interval] | verdict |\n|---|---|---|\n",
+    );
+    for planner in ["rrt", "trajopt"] {
+        let no = pick(runs, &|r| r.planner == planner && r.map == "No Info");
+        let info = pick(runs, &|r| r.planner == planner && is_info(&r.map));
+        if !no.is_empty() && !info.is_empty() {
+            claim_line(
+                s,
+                &format!(
+                    "{planner}: information lowers the failure rate (No Info - information maps)"
+                ),
+                difference(&no, &info, RESAMPLES, SEED + 1),
+            );
+        }
+    }
+    let r1 = pick(runs, &|r| r.planner == "rrt" && r.landmarks == "r1-a30");
+    let r2 = pick(runs, &|r| r.planner == "rrt" && r.landmarks == "r2-a20");
+    if !r1.is_empty() && !r2.is_empty() {
+        claim_line(
+            s,
+            "rrt: r1-a30 is harder than r2-a20 (r1-a30 - r2-a20)",
+            difference(&r1, &r2, RESAMPLES, SEED + 2),
+        );
+    }
+    let gp = pick(runs, &|r| r.planner == "rrt" && r.map == "GP-det");
+    for other in MapVariant::PAPER
+        .iter()
+        .filter(|m| is_field(m) && **m != "GP-det")
+    {
+        let o = pick(runs, &|r| r.planner == "rrt" && r.map == *other);
+        if !gp.is_empty() && !o.is_empty() {
+            claim_line(
+                s,
+                &format!("rrt: GP-det is the best field ({other} - GP-det)"),
+                difference(&o, &gp, RESAMPLES, SEED + 3),
+            );
+        }
+    }
+    for (pc, gp) in [("PC-det", "GP-det"), ("PC-trace", "GP-trace")] {
+        let a = pick(runs, &|r| r.planner == "trajopt" && r.map == pc);
+        let b = pick(runs, &|r| r.planner == "trajopt" && r.map == gp);
+        if !a.is_empty() && !b.is_empty() {
+            claim_line(
+                s,
+                &format!("trajopt: the differentiable map beats the point cloud ({pc} - {gp})"),
+                difference(&a, &b, RESAMPLES, SEED + 4),
+            );
+        }
+    }
+    s.push('\n');
+    no_path_claim(dir, cond, s);
+    speed_claims(dir, cond, s);
+    inert_runs(dir, cond, s);
+}
+
+fn no_path_claim(dir: &Path, cond: &str, s: &mut String) {
+    let counts: Vec<(&str, usize, usize)> = MapVariant::PAPER
+        .iter()
+        .map(|m| {
+            let (x, n) = no_path(dir, cond, "", "", m);
+            (*m, x, n)
+        })
+        .filter(|c| c.2 > 0)
+        .collect();
+    if counts.is_empty() {
+        return;
+    }
+    let best_pc = counts
+        .iter()
+        .filter(|c| c.0.starts_with("PC-"))
+        .map(|c| c.1)
+        .max()
+        .unwrap_or(0);
+    let best_other = counts
+        .iter()
+        .filter(|c| !c.0.starts_with("PC-"))
+        .map(|c| c.1)
+        .max()
+        .unwrap_or(0);
+    let verdict = match best_pc.cmp(&best_other) {
+        std::cmp::Ordering::Greater => "reproduced",
+        std::cmp::Ordering::Less => "not reproduced",
+        std::cmp::Ordering::Equal => "inconclusive (tie)",
+    };
+    let list: Vec<String> = counts
+        .iter()
+        .map(|c| format!("{} {}/{}", c.0, c.1, c.2))
+        .collect();
+    let _ = writeln!(
+        s,
+        "RRT* runs without a path (rule: a point-cloud variant has more than every other map): {}: \
+         **{verdict}**.\n",
+        list.join(", ")
+    );
+}
+
+fn mean_of(t: &Table, cond: &str, map: &str, col: &str) -> Option<f64> {
+    let (c, m, v) = (strs(t, "condition"), strs(t, "map"), nums(t, col));
+    let sel: Vec<f64> = (0..c.len().min(v.len()))
+        .filter(|&i| c[i] == cond && m[i] == map && v[i].is_finite())
+        .map(|i| v[i])
+        .collect();
+    (!sel.is_empty()).then(|| sel.iter().sum::<f64>() / sel.len() as f64)
+}
+
+fn speed_claims(dir: &Path, cond: &str, s: &mut String) {
+    let p = dir.join("planning");
+    if let Ok(t) = Table::read_csv(&p.join("rrt").join("summary.csv"))
+        && let (Some(pc), Some(gp)) = (
+            mean_of(&t, cond, "PC-det", "info_query_us"),
+            mean_of(&t, cond, "GP-det", "info_query_us"),
+        )
+    {
+        let r = pc / gp;
+        let _ = writeln!(
+            s,
+            "RRT* information query: PC-det {pc:.1} us, GP-det {gp:.2} us, {r:.0}x (rule: at least \
+             10x): **{}**.\n",
+            if r >= 10.0 {
+                "reproduced"
+            } else {
+                "not reproduced"
+            }
+        );
+    }
+    if let Ok(t) = Table::read_csv(&p.join("trajopt").join("summary.csv")) {
+        if let (Some(pc), Some(gp)) = (
+            mean_of(&t, cond, "PC-det", "time_per_evaluation_ms"),
+            mean_of(&t, cond, "GP-det", "time_per_evaluation_ms"),
+        ) {
+            let r = pc / gp;
             let _ = writeln!(
                 s,
-                "- **The differentiable map beats the point cloud in trajectory optimisation** (rule: pooled failure rate of GP-* <= PC-*): {} % vs {} %: {}.",
-                f(g),
-                f(p),
-                verdict(g <= p)
+                "Trajectory optimisation per cost evaluation: PC-det {pc:.1} ms, GP-det {gp:.2} ms, \
+                 {r:.0}x (rule: at least 10x): **{}**.\n",
+                if r >= 10.0 {
+                    "reproduced"
+                } else {
+                    "not reproduced"
+                }
+            );
+        }
+        if let (Some(q), Some(n)) = (
+            mean_of(&t, cond, "Quad-trace-0.5", "time_per_evaluation_ms"),
+            mean_of(&t, cond, "No Info", "time_per_evaluation_ms"),
+        ) {
+            let r = q / n;
+            let _ = writeln!(
+                s,
+                "Quad-trace-0.5 vs No Info per cost evaluation: {r:.1}x (the paper: about 2x; rule: \
+                 1.5-3x): **{}**.\n",
+                if (1.5..=3.0).contains(&r) {
+                    "reproduced"
+                } else {
+                    "not reproduced"
+                }
+            );
+        }
+        if let (Some(pc), Some(gp)) = (
+            mean_of(&t, cond, "PC-det", "iterations"),
+            mean_of(&t, cond, "GP-det", "iterations"),
+        ) {
+            let _ = writeln!(
+                s,
+                "Point-cloud runs terminate early (rule: PC-det's mean iterations below GP-det's): \
+                 {pc:.1} vs {gp:.1}: **{}**.\n",
+                if pc < gp {
+                    "reproduced"
+                } else {
+                    "not reproduced"
+                }
+            );
+        }
+    }
+}
+
+fn inert_runs(dir: &Path, cond: &str, s: &mut String) {
+    let p = dir.join("planning");
+    for (planner, what) in [
+        ("rrt", "the threshold never refused a state"),
+        ("trajopt", "the information cost was zero before and after"),
+    ] {
+        let Ok(t) = Table::read_csv(&p.join(planner).join("summary.csv")) else {
+            continue;
+        };
+        let (c, m, inert) = (strs(&t, "condition"), strs(&t, "map"), strs(&t, "inert"));
+        let mut parts = Vec::new();
+        for map in MapVariant::PAPER.iter().filter(|m| is_info(m)) {
+            let sel: Vec<usize> = (0..c.len().min(inert.len()))
+                .filter(|&i| c[i] == cond && m[i] == *map)
+                .collect();
+            if sel.is_empty() {
+                continue;
+            }
+            let n = sel.iter().filter(|&&i| inert[i] == "true").count();
+            parts.push(format!("{map} {n}/{}", sel.len()));
+        }
+        if !parts.is_empty() {
+            let _ = writeln!(
+                s,
+                "Inert {planner} runs ({what}; such a run is the geometry-only plan): {}.\n",
+                parts.join(", ")
             );
         }
     }

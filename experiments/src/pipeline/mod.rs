@@ -30,6 +30,12 @@ pub struct Args {
     /// Only the stages named (comma separated), e.g. `--only rrt,plan_eval`.
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
+    /// Run only this shard of every harness stage's cases (`i/n`, see `experiments/README.md`):
+    /// the stage stores its cases' markers and writes no tables, and its stage marker is not
+    /// set. Use it with `--only <stage>` on each machine (sharing `out/state/`), then run
+    /// `--only <stage>` once without it for the tables, stage by stage.
+    #[arg(long)]
+    pub shard: Option<String>,
     /// Where markers and logs go.
     #[arg(long, default_value = "out/reproduce")]
     pub state: PathBuf,
@@ -93,10 +99,18 @@ pub fn run(args: &Args) -> Result<(), String> {
             continue;
         }
         let label = format!("[{}/{n}] {}", k + 1, stage.name);
-        match run_stage(stage, &binary, &args.state, &label) {
+        let mut stage = stage.clone();
+        let sharded = args.shard.is_some() && stage.harness;
+        if let (Some(sh), true) = (&args.shard, stage.harness) {
+            stage.args.extend(["--shard".to_string(), sh.clone()]);
+        }
+        match run_stage(&stage, &binary, &args.state, &label) {
             Ok(secs) => {
                 println!("[{}/{n}] {:<18} done in {secs:.1} s", k + 1, stage.name);
-                fif_core::io::write_atomic(&marker, key.as_bytes()).map_err(|e| e.to_string())?;
+                if !sharded {
+                    fif_core::io::write_atomic(&marker, key.as_bytes())
+                        .map_err(|e| e.to_string())?;
+                }
                 report.push((stage.name.into(), "ran".into(), secs));
             }
             Err((secs, why)) => {

@@ -3,7 +3,10 @@
 
 use std::path::PathBuf;
 
+use crate::layout::Layout;
+
 /// One stage: a sibling binary, its arguments, and what decides whether it must rerun.
+#[derive(Debug, Clone)]
 pub struct Stage {
     /// The stage's name (`--only` takes it).
     pub name: &'static str,
@@ -15,6 +18,8 @@ pub struct Stage {
     pub inputs: Vec<PathBuf>,
     /// Cheap stages that read everything (the results page) always run.
     pub always: bool,
+    /// A harness experiment (takes `--shard i/n`).
+    pub harness: bool,
 }
 
 fn config_arg(name: &str) -> Vec<String> {
@@ -45,6 +50,7 @@ pub fn stages(quick: bool) -> Vec<Stage> {
         ],
         inputs: vec![],
         always: false,
+        harness: false,
     }];
     for exp in [
         "accuracy",
@@ -63,26 +69,42 @@ pub fn stages(quick: bool) -> Vec<Stage> {
                 "experiments/config/{exp}.quick.toml"
             ))],
             always: false,
+            harness: true,
         });
     }
+    // Section VI-B: map, plan, localize (harness experiments too). Their inputs are the files
+    // the previous stage wrote under this run's output root.
+    let layout = if quick {
+        Layout::quick()
+    } else {
+        Layout::repository()
+    };
     s.push(Stage {
         name: "map_warehouse",
         binary: "map_warehouse",
         args: q(config_arg("map_warehouse")),
-        inputs: vec![],
+        inputs: vec![PathBuf::from("experiments/config/map_warehouse.quick.toml")],
         always: false,
+        harness: true,
     });
-    let landmark_sets = vec![
-        PathBuf::from("results/warehouse/r2-a20.csv"),
-        PathBuf::from("results/warehouse/r1-a30.csv"),
-    ];
+    let mut landmark_sets = Vec::new();
+    for condition in ["paper-like", "dense"] {
+        for set in ["r2-a20", "r1-a30"] {
+            landmark_sets.push(layout.landmark_set(condition, set));
+        }
+    }
     for planner in ["rrt", "trajopt"] {
+        let mut inputs = landmark_sets.clone();
+        inputs.push(PathBuf::from(format!(
+            "experiments/config/{planner}.quick.toml"
+        )));
         s.push(Stage {
             name: planner,
             binary: planner,
             args: q(config_arg(planner)),
-            inputs: landmark_sets.clone(),
+            inputs,
             always: false,
+            harness: true,
         });
     }
     s.push(Stage {
@@ -90,11 +112,14 @@ pub fn stages(quick: bool) -> Vec<Stage> {
         binary: "plan_eval",
         args: q(config_arg("plan_eval")),
         inputs: vec![
-            PathBuf::from("results/warehouse/model.json"),
-            PathBuf::from("results/planning/rrt/summary.csv"),
-            PathBuf::from("results/planning/trajopt/summary.csv"),
+            layout.model_pointer("paper-like"),
+            layout.model_pointer("dense"),
+            layout.results("rrt").join("summary.csv"),
+            layout.results("trajopt").join("summary.csv"),
+            PathBuf::from("experiments/config/plan_eval.quick.toml"),
         ],
         always: false,
+        harness: true,
     });
     s.push(Stage {
         name: "results_page",
@@ -107,6 +132,7 @@ pub fn stages(quick: bool) -> Vec<Stage> {
         },
         inputs: vec![],
         always: true,
+        harness: false,
     });
     s
 }

@@ -1,0 +1,252 @@
+//! The RRT* figures, per scene condition (the paper-like ones carry a `_paper_like` suffix), for
+//! the first configuration, landmark set and seed: Fig. `rrt_vert_edges` (tree size over time,
+//! one line per map), the final paths of every map, the paper's `rrt_vert_top` panels (early
+//! vertices and edges of GP-det and PC-det, per landmark set) and Fig. `rrt_r2_a20_top` (GP-det
+//! and No Info paths of every configuration with their headings).
+
+use fif_report::top_view::{Heading, TopView, top_view};
+use fif_report::{Series, line_chart};
+
+use super::Rrt;
+use super::config::Config;
+use super::run::start_goal;
+use crate::harness::{Ctx, HarnessError, Result};
+use crate::layout::{DEFAULT_CONDITION, RunKey};
+use crate::planning::MapVariant;
+use crate::run_files::{base_view, read_col, read_xy};
+use crate::worlds::WorldMaps;
+
+fn fe(e: fif_report::ReportError) -> HarnessError {
+    HarnessError::Experiment(e.to_string())
+}
+
+/// A figure stem of `condition`: `stem` for the dense warehouse, `stem_paper_like` otherwise.
+pub fn stem(base: &str, condition: &str) -> String {
+    if condition == DEFAULT_CONDITION {
+        base.into()
+    } else {
+        format!("{base}_{}", condition.replace('-', "_"))
+    }
+}
+
+/// Draws every figure.
+pub fn draw(ctx: &Ctx<'_, Rrt>) -> Result<()> {
+    let config = ctx.config;
+    let setup = ctx.setup()?;
+    let variants = MapVariant::parse_all(&config.maps).map_err(HarnessError::Experiment)?;
+    for cond in &config.worlds.conditions {
+        let settings = config.settings(cond)?;
+        let Some(sg) = settings.configurations.first() else {
+            continue;
+        };
+        let key = |landmarks: &str, config: &str, map: &MapVariant| RunKey {
+            experiment: "rrt".into(),
+            condition: cond.clone(),
+            config: config.into(),
+            landmarks: landmarks.into(),
+            map: *map,
+            seed: config_seed(ctx.config),
+        };
+        let Some(first) = config.worlds.landmark_sets.first() else {
+            continue;
+        };
+        let wm = setup.worlds.get(cond, first)?;
+        let z_band = [
+            settings.bounds_min[2] - settings.robot_radius,
+            settings.bounds_max[2] + settings.robot_radius,
+        ];
+        growth(ctx, cond, &sg.name, first, &variants, &|m| {
+            key(first, &sg.name, m)
+        })?;
+        final_paths(ctx, cond, &wm, z_band, &variants, &|m| {
+            key(first, &sg.name, m)
+        })?;
+        for lm in &config.worlds.landmark_sets {
+            let w = setup.worlds.get(cond, lm)?;
+            early_trees(ctx, cond, &w, z_band, &variants, &|m| key(lm, &sg.name, m))?;
+        }
+        paths_over_landmarks(ctx, cond, &wm, z_band, &variants, &|c, m| key(first, c, m))?;
+    }
+    Ok(())
+}
+
+fn config_seed(config: &Config) -> Option<u64> {
+    config.seeds.first().copied()
+}
+
+fn growth(
+    ctx: &Ctx<'_, Rrt>,
+    cond: &str,
+    sg: &str,
+    landmarks: &str,
+    variants: &[MapVariant],
+    key: &dyn Fn(&MapVariant) -> RunKey,
+) -> Result<()> {
+    let (mut vert, mut checked) = (Vec::new(), Vec::new());
+    for v in variants {
+        let dir = ctx.layout.run_dir(&key(v));
+        let t = read_col(&dir, "growth", "elapsed_s");
+        let log = |a: &[f64]| -> Vec<(f64, f64)> {
+            t.iter()
+                .zip(a)
+                .filter(|(_, y)| **y > 0.0)
+                .map(|(x, y)| (*x, y.log10()))
+                .collect()
+        };
+        vert.push(Series {
+            name: v.label(),
+            points: log(&read_col(&dir, "growth", "vertices")),
+        });
+        checked.push(Series {
+            name: v.label(),
+            points: log(&read_col(&dir, "growth", "edges_checked")),
+        });
+    }
+    line_chart(
+        &ctx.layout.figure(&stem("rrt_vert_edges", cond)),
+        &format!("RRT* tree vertices (edges = vertices - 1), {cond} / {sg} / {landmarks}"),
+        "planning time (s)",
+        "log10 vertices",
+        &vert,
+    )
+    .map_err(fe)?;
+    line_chart(
+        &ctx.layout.figure(&stem("rrt_edges_checked", cond)),
+        &format!("RRT* edges checked, {cond} / {sg} / {landmarks}"),
+        "planning time (s)",
+        "log10 edges checked",
+        &checked,
+    )
+    .map_err(fe)
+}
+
+fn start_goal_markers(ctx: &Ctx<'_, Rrt>, key: &RunKey) -> Result<Vec<(String, [f64; 2])>> {
+    let (s, g) = start_goal(ctx.config, key)?.states();
+    Ok(vec![
+        ("start".into(), [s.position.x, s.position.y]),
+        ("goal".into(), [g.position.x, g.position.y]),
+    ])
+}
+
+fn final_paths(
+    ctx: &Ctx<'_, Rrt>,
+    cond: &str,
+    wm: &WorldMaps,
+    z_band: [f64; 2],
+    variants: &[MapVariant],
+    key: &dyn Fn(&MapVariant) -> RunKey,
+) -> Result<()> {
+    let Some(first) = variants.first() else {
+        return Ok(());
+    };
+    let k0 = key(first);
+    let mut view = base_view(
+        &format!(
+            "RRT* final paths, {cond} / {} / {}",
+            k0.config, k0.landmarks
+        ),
+        &wm.world,
+        z_band,
+        true,
+    );
+    for v in variants {
+        let p = read_xy(&ctx.layout.run_dir(&key(v)), "body_path");
+        if !p.is_empty() {
+            view.paths.push((v.label(), p));
+        }
+    }
+    view.markers = start_goal_markers(ctx, &k0)?;
+    top_view(&ctx.layout.figure(&stem("rrt_final_paths", cond)), &view).map_err(fe)?;
+    Ok(())
+}
+
+fn early_trees(
+    ctx: &Ctx<'_, Rrt>,
+    cond: &str,
+    wm: &WorldMaps,
+    z_band: [f64; 2],
+    variants: &[MapVariant],
+    key: &dyn Fn(&MapVariant) -> RunKey,
+) -> Result<()> {
+    let window = ctx.config.tree_window_fraction * ctx.config.rrt.time_budget_s.unwrap_or(0.0);
+    for label in ["GP-det", "PC-det"] {
+        let Some(v) = variants.iter().find(|v| v.label() == label) else {
+            continue;
+        };
+        let k = key(v);
+        let dir = ctx.layout.run_dir(&k);
+        let pts = read_xy(&dir, "tree");
+        let parents = read_col(&dir, "tree", "parent");
+        let ids = read_col(&dir, "tree", "vertex");
+        let index: std::collections::HashMap<u64, usize> = ids
+            .iter()
+            .enumerate()
+            .map(|(j, &i)| (i as u64, j))
+            .collect();
+        let mut view: TopView = base_view(
+            &format!(
+                "RRT* vertices of the first {window:.1} s: {label}, {cond} / {} / {}",
+                k.landmarks, k.config
+            ),
+            &wm.world,
+            z_band,
+            true,
+        );
+        view.edges = parents
+            .iter()
+            .enumerate()
+            .filter_map(|(j, &p)| index.get(&(p as u64)).map(|&i| [pts[i], pts[j]]))
+            .collect();
+        view.point_sets = vec![(format!("{label} vertices"), pts)];
+        view.markers = start_goal_markers(ctx, &k)?;
+        let name = format!("rrt_vert_top_{}_{}", k.landmarks.to_lowercase(), v.slug());
+        top_view(&ctx.layout.figure(&stem(&name, cond)), &view).map_err(fe)?;
+    }
+    Ok(())
+}
+
+fn paths_over_landmarks(
+    ctx: &Ctx<'_, Rrt>,
+    cond: &str,
+    wm: &WorldMaps,
+    z_band: [f64; 2],
+    variants: &[MapVariant],
+    key: &dyn Fn(&str, &MapVariant) -> RunKey,
+) -> Result<()> {
+    let settings = ctx.config.settings(cond)?;
+    let mut view = base_view(
+        &format!("RRT* paths over the {} landmarks ({cond})", wm.world.name),
+        &wm.world,
+        z_band,
+        true,
+    );
+    for sg in &settings.configurations {
+        let (s0, g0) = sg.states();
+        view.markers
+            .push((format!("{} start", sg.name), [s0.position.x, s0.position.y]));
+        view.markers
+            .push((format!("{} goal", sg.name), [g0.position.x, g0.position.y]));
+        for label in ["GP-det", "No Info"] {
+            let Some(v) = variants.iter().find(|v| v.label() == label) else {
+                continue;
+            };
+            let dir = ctx.layout.run_dir(&key(&sg.name, v));
+            let p = read_xy(&dir, "body_path");
+            let yaw = read_col(&dir, "body_path", "yaw");
+            let k = view.paths.len();
+            for (q, y) in p.iter().zip(&yaw) {
+                view.headings.push(Heading {
+                    path: k,
+                    from: *q,
+                    to: [q[0] + 1.5 * y.cos(), q[1] + 1.5 * y.sin()],
+                });
+            }
+            if !p.is_empty() {
+                view.paths.push((format!("{label} ({})", sg.name), p));
+            }
+        }
+    }
+    let name = format!("rrt_{}_top", wm.world.name.replace('-', "_"));
+    top_view(&ctx.layout.figure(&stem(&name, cond)), &view).map_err(fe)?;
+    Ok(())
+}

@@ -1,0 +1,170 @@
+//! The trajectory-optimisation figures per scene condition (paper-like ones carry a
+//! `_paper_like` suffix), over the first landmark set: Fig. `traj_opt_viz` per configuration
+//! (every map's trajectory, the initial guess, headings every second) and
+//! `traj_opt_convergence` (cost over iterations for the first configuration).
+
+use fif_report::top_view::{Heading, TopView, top_view};
+use fif_report::{Series, line_chart};
+
+use super::TrajOpt;
+use super::config::StartGoal;
+use super::run::configurations;
+use crate::harness::{Ctx, HarnessError, Result};
+use crate::layout::RunKey;
+use crate::planning::MapVariant;
+use crate::rrt::stem;
+use crate::run_files::{read_col, read_xy};
+use crate::worlds::WorldMaps;
+
+fn fe(e: impl std::fmt::Display) -> HarnessError {
+    HarnessError::Experiment(e.to_string())
+}
+
+/// Draws every figure.
+pub fn draw(ctx: &Ctx<'_, TrajOpt>) -> Result<()> {
+    let variants = MapVariant::parse_all(&ctx.config.maps).map_err(HarnessError::Experiment)?;
+    for cond in &ctx.config.worlds.conditions {
+        let Some(lm) = ctx.config.worlds.landmark_sets.first() else {
+            continue;
+        };
+        let wm = ctx.setup()?.worlds.get(cond, lm)?;
+        let key = |sg: &StartGoal, map: &MapVariant| RunKey {
+            experiment: "trajopt".into(),
+            condition: cond.clone(),
+            config: sg.name.clone(),
+            landmarks: lm.clone(),
+            map: *map,
+            seed: None,
+        };
+        let configs = configurations(ctx.config, cond)?;
+        for (i, sg) in configs.iter().enumerate() {
+            let dirs: Vec<_> = variants
+                .iter()
+                .map(|v| (v.label(), ctx.layout.run_dir(&key(sg, v))))
+                .collect();
+            if sg.name.starts_with("random-") {
+                continue;
+            }
+            let v = viz(cond, sg, &wm, &dirs);
+            top_view(
+                &ctx.layout
+                    .figure(&stem(&format!("traj_opt_viz_{}", sg.name), cond)),
+                &v,
+            )
+            .map_err(fe)?;
+            if i == 0 {
+                convergence(ctx, cond, sg, &dirs)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn convergence(
+    ctx: &Ctx<'_, TrajOpt>,
+    cond: &str,
+    sg: &StartGoal,
+    dirs: &[(String, std::path::PathBuf)],
+) -> Result<()> {
+    let series: Vec<Series> = dirs
+        .iter()
+        .map(|(label, dir)| {
+            let c = read_col(dir, "iterations", "cost");
+            let c0 = c.first().copied().unwrap_or(1.0).abs().max(1e-300);
+            Series {
+                name: label.clone(),
+                points: c
+                    .iter()
+                    .enumerate()
+                    .map(|(k, y)| (k as f64, y / c0))
+                    .collect(),
+            }
+        })
+        .collect();
+    line_chart(
+        &ctx.layout.figure(&stem("traj_opt_convergence", cond)),
+        &format!(
+            "Trajectory optimisation cost over iterations, {cond} / {}",
+            sg.name
+        ),
+        "L-BFGS iteration",
+        "cost / initial cost",
+        &series,
+    )
+    .map_err(fe)
+}
+
+/// The top view of one configuration: every map's trajectory over the obstacles of the flight
+/// band and the landmarks nearby, with camera headings every second.
+fn viz(
+    cond: &str,
+    sg: &StartGoal,
+    wm: &WorldMaps,
+    dirs: &[(String, std::path::PathBuf)],
+) -> TopView {
+    let pad = 5.0;
+    let (s, g) = (sg.start, sg.goal);
+    let mut lo = [s[0].min(g[0]) - pad, s[1].min(g[1]) - pad];
+    let mut hi = [s[0].max(g[0]) + pad, s[1].max(g[1]) + pad];
+    for (_, dir) in dirs {
+        for p in read_xy(dir, "body") {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k] - 1.0);
+                hi[k] = hi[k].max(p[k] + 1.0);
+            }
+        }
+    }
+    let (x0, x1) = (lo[0].max(-0.5), hi[0].min(50.5));
+    let (y0, y1) = (lo[1].max(-0.5), hi[1].min(30.5));
+    let mut view = TopView::new(
+        &format!(
+            "Optimised trajectories, {cond} / {} / {}",
+            sg.name, wm.world.name
+        ),
+        [x0, x1],
+        [y0, y1],
+    );
+    let (zmin, zmax) = (s[2].min(g[2]) - 1.5, s[2].max(g[2]) + 1.5);
+    view.obstacles = wm
+        .world
+        .scene
+        .boxes()
+        .iter()
+        .filter(|b| b.max[2] > zmin && b.min[2] < zmax)
+        .map(|b| [b.min[0], b.min[1], b.max[0], b.max[1]])
+        .collect();
+    view.landmarks = wm
+        .world
+        .landmarks
+        .iter()
+        .filter(|p| p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1)
+        .map(|p| [p.x, p.y])
+        .collect();
+    if let Some((_, dir)) = dirs.first() {
+        let p = read_xy(dir, "initial_body");
+        if !p.is_empty() {
+            view.paths.push(("initial guess".into(), p));
+        }
+    }
+    for (label, dir) in dirs {
+        let p = read_xy(dir, "body");
+        if p.is_empty() {
+            continue;
+        }
+        let yaw = read_col(dir, "body", "yaw");
+        let k = view.paths.len();
+        for (q, y) in p.iter().zip(&yaw).step_by(10) {
+            view.headings.push(Heading {
+                path: k,
+                from: *q,
+                to: [q[0] + 0.8 * y.cos(), q[1] + 0.8 * y.sin()],
+            });
+        }
+        view.paths.push((label.clone(), p));
+    }
+    view.markers = vec![
+        ("start".into(), [s[0], s[1]]),
+        ("goal".into(), [g[0], g[1]]),
+    ];
+    view
+}

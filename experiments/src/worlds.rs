@@ -1,0 +1,136 @@
+//! The worlds of the planning experiments (Sec. VI-B): one per scene condition and landmark set,
+//! each with the map variants built over its own field region. Loaded, and their maps built, on
+//! first use: a shard or a resumed run that needs one world does not build the others.
+
+use std::collections::BTreeMap;
+use std::sync::{Arc, OnceLock};
+
+use serde::{Deserialize, Serialize};
+
+use crate::harness::{HarnessError, Result};
+use crate::layout::Layout;
+use crate::planning::{
+    MapBuildSpec, MapVariant, PlanningMap, PlanningWorld, build_planning_maps, condition,
+};
+
+/// Where a planning experiment's landmarks come from (shared by `rrt` and `trajopt`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldSource {
+    /// Seed of the warehouse (`Scene::warehouse_with`).
+    pub scene_seed: u64,
+    /// Scene conditions to run (`dense`, `paper-like`); each needs its settings table.
+    pub conditions: Vec<String>,
+    /// Landmark sets exported by `map_warehouse` (`r2-a20`, `r1-a30`), per condition.
+    pub landmark_sets: Vec<String>,
+    /// Use a [`PlanningWorld::stand_in`] set when a landmark file is missing (announced in
+    /// stdout and recorded per row); otherwise a missing file is an error.
+    pub allow_stand_in: bool,
+    /// Landmarks of the stand-in set.
+    pub stand_in_landmarks: usize,
+    /// Seed of the stand-in set.
+    pub stand_in_seed: u64,
+}
+
+impl WorldSource {
+    /// Checks the names (conditions must have settings in `settings`).
+    pub fn check<T>(&self, settings: &BTreeMap<String, T>) -> Result<()> {
+        let bad = |why: String| Err(HarnessError::Experiment(why));
+        if self.conditions.is_empty() || self.landmark_sets.is_empty() {
+            return bad("conditions and landmark_sets must not be empty".into());
+        }
+        for c in &self.conditions {
+            condition(c).map_err(HarnessError::Experiment)?;
+            if !settings.contains_key(c) {
+                return bad(format!("condition '{c}' has no [condition.{c}] table"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A world with its built maps.
+pub struct WorldMaps {
+    /// The scene and landmarks.
+    pub world: PlanningWorld,
+    /// One map per variant, in the config's order.
+    pub maps: Vec<PlanningMap>,
+}
+
+impl WorldMaps {
+    /// The map of `variant`.
+    pub fn map(&self, variant: &MapVariant) -> Result<&PlanningMap> {
+        self.maps
+            .iter()
+            .find(|m| &m.variant == variant)
+            .ok_or_else(|| HarnessError::Experiment(format!("no map {}", variant.label())))
+    }
+}
+
+type Slot = OnceLock<std::result::Result<Arc<WorldMaps>, String>>;
+
+/// The worlds of a config, each made on first use (thread-safe: a second case waiting for the
+/// same world blocks until the first has built it).
+pub struct Worlds {
+    source: WorldSource,
+    layout: Layout,
+    variants: Vec<MapVariant>,
+    specs: BTreeMap<String, MapBuildSpec>,
+    slots: BTreeMap<(String, String), Slot>,
+}
+
+impl Worlds {
+    /// The worlds of `source` with `variants`, built with `specs[condition]`, landmark files
+    /// from `layout`.
+    pub fn new(
+        source: &WorldSource,
+        layout: &Layout,
+        variants: Vec<MapVariant>,
+        specs: BTreeMap<String, MapBuildSpec>,
+    ) -> Self {
+        let mut slots = BTreeMap::new();
+        for c in &source.conditions {
+            for l in &source.landmark_sets {
+                slots.insert((c.clone(), l.clone()), OnceLock::new());
+            }
+        }
+        Self {
+            source: source.clone(),
+            layout: layout.clone(),
+            variants,
+            specs,
+            slots,
+        }
+    }
+
+    /// The world of `(condition, landmarks)` with its maps.
+    pub fn get(&self, cond: &str, landmarks: &str) -> Result<Arc<WorldMaps>> {
+        let slot = self
+            .slots
+            .get(&(cond.to_string(), landmarks.to_string()))
+            .ok_or_else(|| HarnessError::Experiment(format!("no world {cond} / {landmarks}")))?;
+        slot.get_or_init(|| self.make(cond, landmarks))
+            .clone()
+            .map_err(HarnessError::Experiment)
+    }
+
+    fn make(&self, cond: &str, landmarks: &str) -> std::result::Result<Arc<WorldMaps>, String> {
+        let s = &self.source;
+        let world = PlanningWorld::load_or_stand_in(
+            condition(cond)?,
+            s.scene_seed,
+            &self.layout.landmark_set(cond, landmarks),
+            landmarks,
+            s.allow_stand_in
+                .then_some((s.stand_in_landmarks, s.stand_in_seed)),
+        )?;
+        let spec = self
+            .specs
+            .get(cond)
+            .ok_or_else(|| format!("no build spec for condition '{cond}'"))?;
+        let maps = build_planning_maps(&world, &self.variants, spec, &|m| {
+            println!("[{cond} / {landmarks}] {m}")
+        })?;
+        Ok(Arc::new(WorldMaps { world, maps }))
+    }
+}
