@@ -93,6 +93,20 @@ trajopt *ARGS:
 plan-eval *ARGS: setup
     cargo run --release -p fif-experiments --bin plan_eval -- --config experiments/config/plan_eval.toml {{ARGS}}
 
+# Issue 16's calibration, run before any information-aware planner: RRT* with No Info only in the
+# paper-like warehouse (5 seeds x 3 settings x 2 landmark sets), localized; the frozen rule: No Info
+# fails at least 40 % of its views in at least two of the three settings. Writes results/calibration/.
+calibrate: setup
+    cargo build --release -p fif-experiments --bins
+    mkdir -p out/calibration/results/warehouse results/calibration
+    cp -r results/warehouse/paper-like out/calibration/results/warehouse/
+    cargo run --release -p fif-experiments --bin rrt -- --out out/calibration --set 'maps=["No Info"]' --set 'worlds.conditions=["paper-like"]'
+    cargo run --release -p fif-experiments --bin plan_eval -- --out out/calibration --set 'planners=["rrt"]'
+    cp out/calibration/results/planning/failure_rates.csv out/calibration/results/planning/failure_rates.md results/calibration/
+    cp out/calibration/results/planning/run.json results/calibration/plan_eval.run.json
+    cp out/calibration/results/planning/rrt/summary.csv results/calibration/rrt_summary.csv
+    cp out/calibration/results/planning/rrt/run.json results/calibration/rrt.run.json
+
 # The whole pipeline, resumable (stages already up to date are skipped, and inside a stage every finished
 # case; `--force` reruns, `--only a,b` picks, `--shard i/n` runs one share of every harness stage).
 reproduce *ARGS: setup

@@ -510,20 +510,7 @@ pub fn build_planning_maps(
             world.landmarks.len()
         ));
     }
-    let lattice = Lattice::new(spec.region_min, spec.region_max, spec.resolution)
-        .map_err(|e| format!("planning field region: {e}"))?;
-    let selector = WarehouseSelector::new(world, spec);
-    let mut selection: Option<LatticeSelection> = None;
-    let whash = world_hash(world);
-    let spec_json = serde_json::to_string(&(
-        spec.region_min,
-        spec.region_max,
-        spec.resolution,
-        spec.gp_samples,
-        spec.view_cone_deg,
-        spec.distance,
-    ))
-    .map_err(|e| e.to_string())?;
+    let mut fields = FieldSource::new(world, spec)?;
     let mut maps = Vec::with_capacity(variants.len());
     for variant in variants {
         let label = variant.label();
@@ -535,7 +522,7 @@ pub fn build_planning_maps(
                 let pc = PointCloudMap::new(
                     world.landmarks.clone(),
                     PinholeCamera::default(),
-                    selector.clone(),
+                    fields.selector.clone(),
                     1.0,
                 )
                 .map_err(|e| format!("{label}: {e}"))?;
@@ -546,64 +533,7 @@ pub fn build_planning_maps(
             }
             (_, None) => unreachable!("field variants have a model"),
             (_, Some(model)) => {
-                let kind = factor_kind(variant.metric().unwrap_or(Metric::Det));
-                // The file format version is part of the key: a cache written by an older build
-                // is rebuilt, not refused.
-                let key = content_hash(&[
-                    whash.as_bytes(),
-                    spec_json.as_bytes(),
-                    model_key(variant, spec).as_bytes(),
-                    format!("{kind:?}").as_bytes(),
-                    &fif_core::io::FIELD_FILE_VERSION.to_le_bytes(),
-                ]);
-                let cached = spec
-                    .cache_dir
-                    .as_ref()
-                    .map(|d| d.join(format!("{}-{key}.fif", world.name)));
-                let field = match cached.as_ref().filter(|p| p.exists()) {
-                    Some(p) => {
-                        progress(&format!("{label}: field from cache {}", p.display()));
-                        Field::load(p).map_err(|e| format!("{label}: {e}"))?
-                    }
-                    None => {
-                        if selection.is_none() {
-                            progress(&format!(
-                                "selection at {} lattice points x {} landmarks",
-                                lattice.len(),
-                                world.landmarks.len()
-                            ));
-                            let s = LatticeSelection::compute(
-                                &lattice,
-                                &world.landmarks,
-                                selector.clone(),
-                            );
-                            progress(&format!(
-                                "selection done: {:.0} landmarks admitted per point on average",
-                                s.mean_admitted()
-                            ));
-                            selection = Some(s);
-                        }
-                        let sel = selection.as_ref().expect("computed above");
-                        progress(&format!("{label}: building over {} points", lattice.len()));
-                        let field = Field::build(
-                            model,
-                            kind,
-                            lattice,
-                            &world.landmarks,
-                            sel,
-                            BuildOptions::default(),
-                        )
-                        .map_err(|e| format!("{label}: {e}"))?;
-                        if let Some(p) = &cached {
-                            if let Some(dir) = p.parent() {
-                                std::fs::create_dir_all(dir)
-                                    .map_err(|e| format!("{}: {e}", dir.display()))?;
-                            }
-                            field.save(p).map_err(|e| format!("{label}: {e}"))?;
-                        }
-                        field
-                    }
-                };
+                let field = fields.field(variant, model, progress)?;
                 let bytes = field.factor_bytes();
                 (ObjectiveMap::Field(Box::new(field)), bytes)
             }
@@ -617,6 +547,106 @@ pub fn build_planning_maps(
         progress(&format!("{label}: epsilon = {epsilon:.6e}"));
     }
     Ok(maps)
+}
+
+/// The fields of one world: loaded from the cache by a key of everything they depend on, or
+/// built over the lattice with the selection computed once (on the first build) and shared.
+struct FieldSource<'a> {
+    world: &'a PlanningWorld,
+    spec: &'a MapBuildSpec,
+    lattice: Lattice,
+    selector: WarehouseSelector,
+    selection: Option<LatticeSelection>,
+    world_hash: String,
+    spec_json: String,
+}
+
+impl<'a> FieldSource<'a> {
+    fn new(world: &'a PlanningWorld, spec: &'a MapBuildSpec) -> Result<Self, String> {
+        let lattice = Lattice::new(spec.region_min, spec.region_max, spec.resolution)
+            .map_err(|e| format!("planning field region: {e}"))?;
+        let spec_json = serde_json::to_string(&(
+            spec.region_min,
+            spec.region_max,
+            spec.resolution,
+            spec.gp_samples,
+            spec.view_cone_deg,
+            spec.distance,
+        ))
+        .map_err(|e| e.to_string())?;
+        Ok(Self {
+            world,
+            spec,
+            lattice,
+            selector: WarehouseSelector::new(world, spec),
+            selection: None,
+            world_hash: world_hash(world),
+            spec_json,
+        })
+    }
+
+    /// The cache file of `variant`'s field (the file format version is part of the key: a cache
+    /// written by an older build is rebuilt, not refused).
+    fn cache_path(&self, variant: &MapVariant, kind: FactorKind) -> Option<PathBuf> {
+        let key = content_hash(&[
+            self.world_hash.as_bytes(),
+            self.spec_json.as_bytes(),
+            model_key(variant, self.spec).as_bytes(),
+            format!("{kind:?}").as_bytes(),
+            &fif_core::io::FIELD_FILE_VERSION.to_le_bytes(),
+        ]);
+        self.spec
+            .cache_dir
+            .as_ref()
+            .map(|d| d.join(format!("{}-{key}.fif", self.world.name)))
+    }
+
+    fn field(
+        &mut self,
+        variant: &MapVariant,
+        model: VisibilityModel,
+        progress: &dyn Fn(&str),
+    ) -> Result<Field, String> {
+        let label = variant.label();
+        let kind = factor_kind(variant.metric().unwrap_or(Metric::Det));
+        let cached = self.cache_path(variant, kind);
+        if let Some(p) = cached.as_ref().filter(|p| p.exists()) {
+            progress(&format!("{label}: field from cache {}", p.display()));
+            return Field::load(p).map_err(|e| format!("{label}: {e}"));
+        }
+        let (lattice, landmarks) = (&self.lattice, &self.world.landmarks);
+        let selector = &self.selector;
+        let sel = self.selection.get_or_insert_with(|| {
+            progress(&format!(
+                "selection at {} lattice points x {} landmarks",
+                lattice.len(),
+                landmarks.len()
+            ));
+            let s = LatticeSelection::compute(lattice, landmarks, selector.clone());
+            progress(&format!(
+                "selection done: {:.0} landmarks admitted per point on average",
+                s.mean_admitted()
+            ));
+            s
+        });
+        progress(&format!("{label}: building over {} points", lattice.len()));
+        let field = Field::build(
+            model,
+            kind,
+            *lattice,
+            landmarks,
+            sel,
+            BuildOptions::default(),
+        )
+        .map_err(|e| format!("{label}: {e}"))?;
+        if let Some(p) = &cached {
+            if let Some(dir) = p.parent() {
+                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            }
+            field.save(p).map_err(|e| format!("{label}: {e}"))?;
+        }
+        Ok(field)
+    }
 }
 
 fn model_key(variant: &MapVariant, spec: &MapBuildSpec) -> String {

@@ -22,6 +22,10 @@ pub struct Args {
     /// Run only these cases (comma separated case ids); tables and figures are not written.
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
+    /// Override one config key (repeatable): `--set rrt.time_budget_s=5.0`,
+    /// `--set 'maps=["No Info"]'`; a key the config lacks is refused.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Run only shard `i` of `n` of the cases (tables and figures come from a run without it,
     /// which picks up every shard's stored rows).
     #[arg(long)]

@@ -55,8 +55,36 @@ pub fn merge(
     Ok(())
 }
 
-/// Reads `path` (and, when `quick`, its overlay, which must exist) into `C`.
-pub fn load<C: DeserializeOwned>(path: &Path, quick: bool) -> Result<Loaded<C>> {
+/// The overlay of one `--set KEY=VALUE`: `KEY` a dotted path of the config (`rrt.time_budget_s`,
+/// `worlds.conditions`), `VALUE` a TOML value (`15.0`, `["paper-like"]`, `"tracks"`).
+pub fn set_overlay(set: &str) -> std::result::Result<toml::Table, String> {
+    let (key, value) = set
+        .split_once('=')
+        .ok_or_else(|| format!("--set {set}: expected KEY=VALUE"))?;
+    let parsed: toml::Table = format!("v = {}", value.trim())
+        .parse()
+        .map_err(|e| format!("--set {set}: the value is not TOML: {e}"))?;
+    let mut v = parsed
+        .get("v")
+        .cloned()
+        .ok_or_else(|| format!("--set {set}: no value"))?;
+    for part in key.trim().split('.').rev() {
+        if part.is_empty() {
+            return Err(format!("--set {set}: empty key part"));
+        }
+        let mut t = toml::Table::new();
+        t.insert(part.to_string(), v);
+        v = toml::Value::Table(t);
+    }
+    match v {
+        toml::Value::Table(t) => Ok(t),
+        _ => Err(format!("--set {set}: no key")),
+    }
+}
+
+/// Reads `path` (and, when `quick`, its overlay, which must exist) into `C`, then lays each
+/// `--set` of `sets` over it (recorded in the merged text, so in the resume keys and run.json).
+pub fn load<C: DeserializeOwned>(path: &Path, quick: bool, sets: &[String]) -> Result<Loaded<C>> {
     let mut table = read_table(path)?;
     let overlay = if quick {
         let o = overlay_path(path);
@@ -69,6 +97,11 @@ pub fn load<C: DeserializeOwned>(path: &Path, quick: bool) -> Result<Loaded<C>> 
     } else {
         None
     };
+    for set in sets {
+        let over = set_overlay(set).map_err(HarnessError::Usage)?;
+        merge(&mut table, over, "")
+            .map_err(|why| HarnessError::Usage(format!("--set {set}: {why}")))?;
+    }
     let toml = toml::to_string(&table).map_err(|e| HarnessError::Config {
         path: path.display().to_string(),
         why: e.to_string(),
@@ -102,6 +135,18 @@ mod tests {
         let typo: toml::Table = "[grid]\nnn = 1\n".parse().unwrap();
         let e = merge(&mut base, typo, "").unwrap_err();
         assert!(e.contains("grid.nn"), "{e}");
+    }
+
+    #[test]
+    fn a_set_overrides_one_key_and_refuses_unknown_ones() {
+        let mut base: toml::Table = "maps = ['a', 'b']\n[rrt]\nbudget = 15.0\n".parse().unwrap();
+        merge(&mut base, set_overlay("rrt.budget=3.5").unwrap(), "").unwrap();
+        merge(&mut base, set_overlay("maps = [\"No Info\"]").unwrap(), "").unwrap();
+        assert_eq!(base["rrt"]["budget"].as_float(), Some(3.5));
+        assert_eq!(base["maps"][0].as_str(), Some("No Info"));
+        let e = merge(&mut base, set_overlay("rrt.budgett=1").unwrap(), "").unwrap_err();
+        assert!(e.contains("rrt.budgett"), "{e}");
+        assert!(set_overlay("maps").is_err() && set_overlay("maps=[").is_err());
     }
 
     #[test]

@@ -28,7 +28,7 @@ pub fn main<E: Experiment>() -> std::process::ExitCode {
 pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     let started = Instant::now();
     let config_path = args.config_path(E::NAME);
-    let loaded = config::load::<E::Config>(&config_path, args.quick)?;
+    let loaded = config::load::<E::Config>(&config_path, args.quick, &args.set)?;
     let layout = match (&args.out, args.quick) {
         (Some(root), _) => Layout::under(root),
         (None, true) => Layout::quick(),
@@ -216,6 +216,7 @@ mod tests {
             quick: false,
             out: Some(dir.path().join("out")),
             only: vec![],
+            set: vec![],
             shard,
         };
         run::<Toy>(&args).unwrap();

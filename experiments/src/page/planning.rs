@@ -88,6 +88,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
          0.5 m / 10 deg. Pipeline: `just map-warehouse`, `just rrt`, `just trajopt`, `just plan-eval`.\n\n",
     );
     warehouse(dir, &mut s);
+    calibration(dir, &mut s);
     let Some(runs) = load_runs(dir) else {
         s.push_str(
             "_The localization of the planned runs has not been run on this protocol (no \
@@ -113,7 +114,6 @@ pub fn section(dir: &Path) -> Result<String, String> {
             })
             .collect();
         rrt_table(dir, cond, &owned, &mut s);
-        calibration(cond, &owned, &mut s);
         claims(dir, cond, &owned, &mut s);
     }
     s.push_str(&run_line(&dir.join("planning"), "rrt"));
@@ -250,32 +250,42 @@ fn rrt_table(dir: &Path, cond: &str, runs: &[Run], s: &mut String) {
     s.push('\n');
 }
 
-fn calibration(cond: &str, runs: &[Run], s: &mut String) {
-    if cond != "paper-like" {
+/// The calibration of the paper-like condition (`just calibrate`, run before any
+/// information-aware planner): No Info's failure rate per RRT* setting, pooled over the landmark
+/// sets, against the rule fixed in issue 16.
+fn calibration(dir: &Path, s: &mut String) {
+    let Ok(t) = Table::read_csv(&dir.join("calibration").join("failure_rates.csv")) else {
+        s.push_str("_The paper-like calibration (`just calibrate`) has not been run._\n\n");
         return;
+    };
+    let (cond, map, cfg) = (strs(&t, "condition"), strs(&t, "map"), strs(&t, "config"));
+    let (views, rate) = (nums(&t, "views"), nums(&t, "failure_rate_pct"));
+    let mut settings: Vec<(String, f64, f64)> = Vec::new();
+    for i in 0..cond.len().min(views.len()).min(rate.len()) {
+        if cond[i] != "paper-like" || map[i] != "No Info" {
+            continue;
+        }
+        let fails = rate[i] * views[i] / 100.0;
+        match settings.iter_mut().find(|x| x.0 == cfg[i]) {
+            Some(x) => {
+                x.1 += fails;
+                x.2 += views[i];
+            }
+            None => settings.push((cfg[i].clone(), fails, views[i])),
+        }
     }
-    let mut configs: Vec<String> = runs
+    let high = settings.iter().filter(|x| x.1 >= 0.4 * x.2).count();
+    let list: Vec<String> = settings
         .iter()
-        .filter(|r| r.planner == "rrt")
-        .map(|r| r.config.clone())
+        .map(|x| format!("{} {:.0} %", x.0, 100.0 * x.1 / x.2.max(1.0)))
         .collect();
-    configs.dedup();
-    configs.sort();
-    configs.dedup();
-    let high = configs
-        .iter()
-        .filter(|c| {
-            let v = pick(runs, &|r| {
-                r.planner == "rrt" && &r.config == *c && r.map == "No Info"
-            });
-            crate::interval::pooled(&v) >= 40.0
-        })
-        .count();
     let _ = writeln!(
         s,
-        "Calibration rule (fixed before the information-aware runs): No Info fails at least 40 % of \
-         its views in at least two of the three RRT* settings: {high} of {}: **{}**.\n",
-        configs.len(),
+        "Calibration (`just calibrate`, run before any information-aware planner; rule fixed in \
+         advance: No Info fails at least 40 % of its views in at least two of the three RRT* \
+         settings, pooled over both landmark sets): {}: {high} of {}: **{}**.\n",
+        list.join(", "),
+        settings.len(),
         if high >= 2 { "met" } else { "not met" }
     );
 }

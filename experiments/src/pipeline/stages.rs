@@ -46,7 +46,15 @@ pub fn stages(quick: bool) -> Vec<Stage> {
             "--seed".into(),
             "0".into(),
             "--out".into(),
-            "results/gp/gp_70.json".into(),
+            if quick {
+                Layout::quick()
+            } else {
+                Layout::repository()
+            }
+            .results("gp")
+            .join("gp_70.json")
+            .display()
+            .to_string(),
         ],
         inputs: vec![],
         always: false,
@@ -72,8 +80,33 @@ pub fn stages(quick: bool) -> Vec<Stage> {
             harness: true,
         });
     }
-    // Section VI-B: map, plan, localize (harness experiments too). Their inputs are the files
-    // the previous stage wrote under this run's output root.
+    s.extend(planning_stages(quick));
+    s.push(Stage {
+        name: "results_page",
+        binary: "results_page",
+        // A quick run's page goes with its results (out/quick/results/README.md).
+        args: if quick {
+            vec!["--results".into(), "out/quick/results".into()]
+        } else {
+            vec![]
+        },
+        inputs: vec![],
+        always: true,
+        harness: false,
+    });
+    s
+}
+
+/// The Section VI-B stages: map, plan, localize (harness experiments too). Their inputs are the
+/// files the previous stage wrote under this run's output root.
+fn planning_stages(quick: bool) -> Vec<Stage> {
+    let q = |mut v: Vec<String>| {
+        if quick {
+            v.push("--quick".into());
+        }
+        v
+    };
+    let mut s = Vec::new();
     let layout = if quick {
         Layout::quick()
     } else {
@@ -120,19 +153,6 @@ pub fn stages(quick: bool) -> Vec<Stage> {
         ],
         always: false,
         harness: true,
-    });
-    s.push(Stage {
-        name: "results_page",
-        binary: "results_page",
-        // A quick run's page goes with its results (out/quick/results/README.md).
-        args: if quick {
-            vec!["--results".into(), "out/quick/results".into()]
-        } else {
-            vec![]
-        },
-        inputs: vec![],
-        always: true,
-        harness: false,
     });
     s
 }
