@@ -164,7 +164,7 @@ fn query_gradient(bencher: divan::Bencher, arg: &str) {
     let tri = field.at(QueryAt::Trilinear);
     let metric: Metric = what.parse().unwrap();
     over_poses(bencher, |p| {
-        metric.eval_with_gradient(&tri, p).unwrap().d_rotation.x
+        metric.eval_with_gradient(&tri, p).unwrap().dtheta.x
     });
 }
 

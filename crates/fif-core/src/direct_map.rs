@@ -152,8 +152,8 @@ impl<P: LandmarkSelector> InformationMap for DirectMap<P> {
         let (f, dp, dr) = self.packed_with_gradient(pose);
         Ok(FimWithGradient {
             fim: unpack(&f),
-            d_position: dp.map(|m| unpack(&m)),
-            d_rotation: dr.map(|m| unpack(&m)),
+            dt_wc: dp.map(|m| unpack(&m)),
+            dtheta: dr.map(|m| unpack(&m)),
         })
     }
     fn trace(&self, pose: &Pose) -> Result<f64> {
@@ -163,8 +163,8 @@ impl<P: LandmarkSelector> InformationMap for DirectMap<P> {
         let (f, dp, dr) = self.packed_with_gradient(pose);
         Ok(MetricValue {
             value: trace(&f),
-            d_position: Vector3::from_fn(|j, _| trace(&dp[j])),
-            d_rotation: Vector3::from_fn(|j, _| trace(&dr[j])),
+            dt_wc: Vector3::from_fn(|j, _| trace(&dp[j])),
+            dtheta: Vector3::from_fn(|j, _| trace(&dr[j])),
         })
     }
 }

@@ -14,9 +14,9 @@ pub struct MetricValue {
     /// The metric.
     pub value: f64,
     /// `d s / d t_wc`.
-    pub d_position: Vector3,
+    pub dt_wc: Vector3,
     /// `d s / d theta` for `R_wc <- Exp(theta) R_wc`.
-    pub d_rotation: Vector3,
+    pub dtheta: Vector3,
 }
 
 /// A FIM with its derivatives with respect to the position `t_wc` (plain) and the rotation
@@ -26,9 +26,9 @@ pub struct FimWithGradient {
     /// The FIM.
     pub fim: Matrix6,
     /// `dI / dt_j`, j = x, y, z.
-    pub d_position: [Matrix6; 3],
+    pub dt_wc: [Matrix6; 3],
     /// `dI / dtheta_j`.
-    pub d_rotation: [Matrix6; 3],
+    pub dtheta: [Matrix6; 3],
 }
 
 /// A map that gives the (approximated) FIM of eq. `vis_fim` at a 6-DoF pose.
@@ -50,8 +50,8 @@ pub trait InformationMap {
         let g = self.fim_with_gradient(pose)?;
         Ok(MetricValue {
             value: g.fim.trace(),
-            d_position: Vector3::from_fn(|j, _| g.d_position[j].trace()),
-            d_rotation: Vector3::from_fn(|j, _| g.d_rotation[j].trace()),
+            dt_wc: Vector3::from_fn(|j, _| g.dt_wc[j].trace()),
+            dtheta: Vector3::from_fn(|j, _| g.dtheta[j].trace()),
         })
     }
 }

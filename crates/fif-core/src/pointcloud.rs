@@ -186,8 +186,8 @@ impl<P: LandmarkSelector> InformationMap for PointCloudMap<P> {
         });
         Ok(FimWithGradient {
             fim: unpack(&self.packed(pose)),
-            d_position: dp.map(|m| unpack(&m)),
-            d_rotation: [Matrix6::zeros(); 3],
+            dt_wc: dp.map(|m| unpack(&m)),
+            dtheta: [Matrix6::zeros(); 3],
         })
     }
 

@@ -60,15 +60,15 @@ impl<M: InformationMap> InformationMap for SampledAt<M> {
     fn fim_with_gradient(&self, pose: &Pose) -> Result<FimWithGradient> {
         let mut out = FimWithGradient {
             fim: Matrix6::zeros(),
-            d_position: [Matrix6::zeros(); 3],
-            d_rotation: [Matrix6::zeros(); 3],
+            dt_wc: [Matrix6::zeros(); 3],
+            dtheta: [Matrix6::zeros(); 3],
         };
         for (p, w, dw) in self.corners(pose)? {
             let g = self.map.fim_with_gradient(&p)?;
             out.fim += g.fim * w;
             for j in 0..3 {
-                out.d_position[j] += g.fim * dw[j];
-                out.d_rotation[j] += g.d_rotation[j] * w;
+                out.dt_wc[j] += g.fim * dw[j];
+                out.dtheta[j] += g.dtheta[j] * w;
             }
         }
         Ok(out)
@@ -85,14 +85,14 @@ impl<M: InformationMap> InformationMap for SampledAt<M> {
     fn trace_with_gradient(&self, pose: &Pose) -> Result<MetricValue> {
         let mut out = MetricValue {
             value: 0.0,
-            d_position: Vector3::zeros(),
-            d_rotation: Vector3::zeros(),
+            dt_wc: Vector3::zeros(),
+            dtheta: Vector3::zeros(),
         };
         for (p, w, dw) in self.corners(pose)? {
             let g = self.map.trace_with_gradient(&p)?;
             out.value += g.value * w;
-            out.d_position += dw * g.value;
-            out.d_rotation += g.d_rotation * w;
+            out.dt_wc += dw * g.value;
+            out.dtheta += g.dtheta * w;
         }
         Ok(out)
     }

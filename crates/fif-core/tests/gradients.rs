@@ -41,18 +41,18 @@ fn check<M: InformationMap>(
                 .unwrap();
             let fd = (fp - fm) / (2.0 * H);
             assert!(
-                (fd - g.d_position[j]).abs() <= 1e-5 * scale + 1e-5 * fd.abs(),
+                (fd - g.dt_wc[j]).abs() <= 1e-5 * scale + 1e-5 * fd.abs(),
                 "{name} {metric} d/dt{j}: fd {fd} vs analytic {}",
-                g.d_position[j]
+                g.dt_wc[j]
             );
         }
         let fp = metric.eval(map, &pose.rotated_left(e)).unwrap();
         let fm = metric.eval(map, &pose.rotated_left(-e)).unwrap();
         let fd = (fp - fm) / (2.0 * H);
         assert!(
-            (fd - g.d_rotation[j]).abs() <= 1e-5 * scale + 1e-5 * fd.abs(),
+            (fd - g.dtheta[j]).abs() <= 1e-5 * scale + 1e-5 * fd.abs(),
             "{name} {metric} d/dtheta{j}: fd {fd} vs analytic {}",
-            g.d_rotation[j]
+            g.dtheta[j]
         );
     }
 }
@@ -164,8 +164,8 @@ fn nearest_query_has_zero_position_gradient() {
     let g = Metric::Det
         .eval_with_gradient(&field.at(QueryAt::Nearest), &poses()[0])
         .unwrap();
-    assert_eq!(g.d_position, Vector3::zeros());
-    assert!(g.d_rotation.norm() > 0.0);
+    assert_eq!(g.dt_wc, Vector3::zeros());
+    assert!(g.dtheta.norm() > 0.0);
 }
 
 #[test]
@@ -208,7 +208,7 @@ fn pointcloud_position_gradient_matches_finite_differences_away_from_the_image_b
         }
         for m in [Metric::Det, Metric::MinEig, Metric::Trace] {
             let g = m.eval_with_gradient(&pc, &pose).unwrap();
-            assert_eq!(g.d_rotation, Vector3::zeros());
+            assert_eq!(g.dtheta, Vector3::zeros());
             let v = m.eval(&pc, &pose).unwrap();
             for j in 0..3 {
                 let mut e = Vector3::zeros();
@@ -220,9 +220,9 @@ fn pointcloud_position_gradient_matches_finite_differences_away_from_the_image_b
                         .unwrap())
                     / (2.0 * H);
                 assert!(
-                    (fd - g.d_position[j]).abs() <= 1e-5 * v.abs() + 1e-5 * fd.abs(),
+                    (fd - g.dt_wc[j]).abs() <= 1e-5 * v.abs() + 1e-5 * fd.abs(),
                     "pc {m} d/dt{j}: {fd} vs {}",
-                    g.d_position[j]
+                    g.dt_wc[j]
                 );
             }
         }

@@ -22,7 +22,7 @@ pub struct Attitude {
     /// `R_wb`.
     pub r_wb: Rotation3<f64>,
     /// `omega_q` for `q = a_x, a_y, a_z, psi` (module docs).
-    pub d_rotation: [Vector3<f64>; 4],
+    pub dtheta_dflat: [Vector3<f64>; 4],
 }
 
 /// The attitude for acceleration `a` (m/s^2, world) and yaw `psi` (rad) under gravity `gravity`
@@ -62,7 +62,7 @@ pub fn attitude(a: &Vector3<f64>, yaw: f64, gravity: f64) -> Result<Attitude> {
         0.5 * (x.cross(&dx) + y.cross(&dy) + z.cross(&dz))
     };
     let zero = Vector3::zeros();
-    let d_rotation = [
+    let dtheta_dflat = [
         omega(pz.column(0).into_owned(), zero),
         omega(pz.column(1).into_owned(), zero),
         omega(pz.column(2).into_owned(), zero),
@@ -70,7 +70,7 @@ pub fn attitude(a: &Vector3<f64>, yaw: f64, gravity: f64) -> Result<Attitude> {
     ];
     Ok(Attitude {
         r_wb: Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
-        d_rotation,
+        dtheta_dflat,
     })
 }
 
@@ -84,7 +84,7 @@ mod tests {
         let want = Rotation3::from_axis_angle(&Vector3::z_axis(), 0.3);
         assert!((att.r_wb.matrix() - want.matrix()).norm() < 1e-12);
         // Yaw rate about world z at hover.
-        assert!((att.d_rotation[3] - Vector3::z()).norm() < 1e-12);
+        assert!((att.dtheta_dflat[3] - Vector3::z()).norm() < 1e-12);
         assert!(attitude(&Vector3::new(0.0, 0.0, -GRAVITY), 0.0, GRAVITY).is_err());
     }
 
@@ -110,9 +110,9 @@ mod tests {
             let w = (rp.matrix() - rm.matrix()) / (2.0 * h) * att.r_wb.matrix().transpose();
             let num = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
             assert!(
-                (num - att.d_rotation[q]).norm() < 1e-7,
+                (num - att.dtheta_dflat[q]).norm() < 1e-7,
                 "input {q}: {num:?} vs {:?}",
-                att.d_rotation[q]
+                att.dtheta_dflat[q]
             );
         }
     }

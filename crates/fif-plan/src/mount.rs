@@ -53,7 +53,7 @@ impl CameraMount {
         g: &MetricValue,
     ) -> (Vector3<f64>, Vector3<f64>) {
         let lever = r_wb * self.t_bc;
-        (g.d_position, g.d_rotation + lever.cross(&g.d_position))
+        (g.dt_wc, g.dtheta + lever.cross(&g.dt_wc))
     }
 }
 

@@ -86,8 +86,8 @@ impl<P: InformationMap> InformationObjective<P> {
     pub fn value_with_gradient(&self, camera: &Pose) -> Result<MetricValue> {
         let zero = MetricValue {
             value: f64::INFINITY,
-            d_position: Vector3::zeros(),
-            d_rotation: Vector3::zeros(),
+            dt_wc: Vector3::zeros(),
+            dtheta: Vector3::zeros(),
         };
         let Some(metric) = self.metric else {
             return Ok(zero);
@@ -105,8 +105,8 @@ impl<P: InformationMap> InformationObjective<P> {
         let (value, d) = planning_log_det(raw.value);
         Ok(MetricValue {
             value,
-            d_position: raw.d_position * d,
-            d_rotation: raw.d_rotation * d,
+            dt_wc: raw.dt_wc * d,
+            dtheta: raw.dtheta * d,
         })
     }
 

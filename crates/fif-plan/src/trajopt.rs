@@ -27,7 +27,7 @@
 //! velocity, acceleration and yaw are linear in `x` with precomputed rows; the collision
 //! gradient is the signed-distance gradient; the information gradient pulls the metric's
 //! camera-pose gradient back to the body ([`CameraMount::body_gradient`]) and then through the
-//! flatness map to `(a, psi)` ([`crate::flatness::Attitude::d_rotation`]); `|v|` contributes
+//! flatness map to `(a, psi)` ([`crate::flatness::Attitude::dtheta_dflat`]); `|v|` contributes
 //! `c v / |v| h`.
 
 use std::time::Instant;
@@ -463,9 +463,9 @@ impl<'a> TrajectoryCost<'a> {
                         let k = p.w_information * speed * h * dc;
                         gp += k * d_pos;
                         for j in 0..3 {
-                            ga[j] += k * d_rot.dot(&att.d_rotation[j]);
+                            ga[j] += k * d_rot.dot(&att.dtheta_dflat[j]);
                         }
-                        gyaw += k * d_rot.dot(&att.d_rotation[3]);
+                        gyaw += k * d_rot.dot(&att.dtheta_dflat[3]);
                     }
                 } else if mv.value.is_nan() {
                     return Err(invalid("information metric", "NaN", "must not be NaN"));

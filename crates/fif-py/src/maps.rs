@@ -210,8 +210,8 @@ fn metric_batch<'py, M: InformationMap + Sync + ?Sized>(
         let g = metric.eval_with_gradient(m, p)?;
         row[0] = g.value;
         for j in 0..3 {
-            row[1 + j] = g.d_position[j];
-            row[4 + j] = g.d_rotation[j];
+            row[1 + j] = g.dt_wc[j];
+            row[4 + j] = g.dtheta[j];
         }
         Ok(())
     })?;
@@ -421,7 +421,7 @@ impl Field {
         with_query!(self, at, |q| fim_batch(py, &q, &p, o))
     }
 
-    /// A metric at `poses`; with `grad`, `(value, d_position, d_rotation)`.
+    /// A metric at `poses`; with `grad`, `(value, dt_wc, dtheta)`.
     #[pyo3(signature = (poses, shape, metric, grad=false, at="trilinear", outside="raise"))]
     fn _metric<'py>(
         &self,

@@ -144,12 +144,7 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
         match g {
             Ok(g) => format!(
                 "; d(log det)/dt = ({:.4}, {:.4}, {:.4}) per m, d(log det)/dtheta = ({:.4}, {:.4}, {:.4}) per rad",
-                g.d_position.x,
-                g.d_position.y,
-                g.d_position.z,
-                g.d_rotation.x,
-                g.d_rotation.y,
-                g.d_rotation.z
+                g.dt_wc.x, g.dt_wc.y, g.dt_wc.z, g.dtheta.x, g.dtheta.y, g.dtheta.z
             ),
             Err(e) => format!("; {e}"),
         }

@@ -185,8 +185,8 @@ pub(crate) fn fim_with_gradient<S: FactorScalar, F: FactorSource<S> + ?Sized>(
     }
     Ok(FimWithGradient {
         fim: unpack(&fim),
-        d_position: [unpack(&dp[0]), unpack(&dp[1]), unpack(&dp[2])],
-        d_rotation: [unpack(&dr[0]), unpack(&dr[1]), unpack(&dr[2])],
+        dt_wc: [unpack(&dp[0]), unpack(&dp[1]), unpack(&dp[2])],
+        dtheta: [unpack(&dr[0]), unpack(&dr[1]), unpack(&dr[2])],
     })
 }
 
@@ -231,16 +231,16 @@ pub(crate) fn trace_with_gradient<S: FactorScalar, F: FactorSource<S> + ?Sized>(
     } = RotationalTerms::new(src.model(), &pose.optical_axis());
     let mut out = MetricValue {
         value: 0.0,
-        d_position: Vector3::zeros(),
-        d_rotation: Vector3::zeros(),
+        dt_wc: Vector3::zeros(),
+        dtheta: Vector3::zeros(),
     };
     let (n, (c, w, dw)) = corners(src, at, &t)?;
     for k in 0..n {
         let base = trace_contraction(kind, c[k], &r, 1.0);
         out.value += w[k] * base;
-        out.d_position += dw[k] * base;
+        out.dt_wc += dw[k] * base;
         for j in 0..3 {
-            out.d_rotation[j] += trace_contraction(kind, c[k], &rt[j], w[k]);
+            out.dtheta[j] += trace_contraction(kind, c[k], &rt[j], w[k]);
         }
     }
     Ok(out)

@@ -61,8 +61,8 @@ impl Metric {
         let inner = |m: &Matrix6| dir.component_mul(m).sum();
         Ok(MetricValue {
             value,
-            d_position: Vector3::from_fn(|j, _| inner(&g.d_position[j])),
-            d_rotation: Vector3::from_fn(|j, _| inner(&g.d_rotation[j])),
+            dt_wc: Vector3::from_fn(|j, _| inner(&g.dt_wc[j])),
+            dtheta: Vector3::from_fn(|j, _| inner(&g.dtheta[j])),
         })
     }
 

@@ -96,7 +96,7 @@ class _Map:
     def metric(self, poses, metric="logdet", grad=False, at=None, outside="raise"):
         """A metric (``"det"``, ``"logdet"``, ``"mineig"``, ``"trace"``) at ``poses``: shape ``(M,)``.
 
-        With ``grad=True``, ``(value (M,), d_position (M, 3), d_rotation (M, 3))``: the analytic
+        With ``grad=True``, ``(value (M,), dt_wc (M, 3), dtheta (M, 3))``: the analytic
         gradient with respect to ``t_wc`` and to ``R_wc <- Exp(dtheta) R_wc``.
         """
         flat, shape, single = _poses(poses)
