@@ -7,14 +7,17 @@
 //!   never typed in).
 //! - [`figure`]: line charts, box plots, quiver (top-view arrow) plots and cumulative histograms,
 //!   each written as PNG and SVG with a bundled font (no system fonts needed).
+//! - [`loglog`]: log-log panels of cost against size, the legend outside the panels.
 //! - [`provenance`]: the `run.json` beside every result: config, seed, git revision, machine.
 
 pub mod figure;
+pub mod loglog;
 pub mod provenance;
 pub mod table;
 pub mod top_view;
 
 pub use figure::{Arrow, Series, box_plot, cumulative, line_chart, quiver_plot};
+pub use loglog::{LogLine, LogLogFigure, LogLogPanel, loglog_figure};
 pub use provenance::RunInfo;
 pub use table::Table;
 
