@@ -47,6 +47,10 @@ accuracy *ARGS:
 timing *ARGS:
     cargo run --release -p fif-experiments --bin timing -- --config experiments/config/timing.toml {{ARGS}}
 
+# How the cost grows with the landmark count and the lattice (figures scaling_query, scaling_build).
+scaling *ARGS:
+    cargo run --release -p fif-experiments --bin scaling -- --config experiments/config/scaling.toml {{ARGS}}
+
 # Figs. sim_orient_boxplot and sim_viz.
 optimal-views *ARGS:
     cargo run --release -p fif-experiments --bin optimal_views -- --config experiments/config/optimal_views.toml {{ARGS}}
@@ -65,7 +69,7 @@ results-page:
 
 # Every simulation experiment, then the results page. `--quick` gives the CI-sized run, written under
 # out/quick/ (the committed results/ and figures/ are not touched; the page here reads results/).
-sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (optimal-views ARGS) (smoothness ARGS) (visibility-models ARGS) results-page
+sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (scaling ARGS) (optimal-views ARGS) (smoothness ARGS) (visibility-models ARGS) results-page
 
 # Fit the GP hyperparameters for every shipped N_s and overwrite crates/fif-core/data/gp/ (the command that made them).
 fit-gp:

@@ -3,8 +3,8 @@
 //! - [`harness`]: the [`harness::Experiment`] trait and the one runner (CLI, config + quick
 //!   overlay, resume per case, parallel cases, `--shard`, provenance, tables from rows);
 //! - [`layout`]: the only code that knows result paths; [`paper`]: the paper's numbers;
-//! - one module per experiment ([`accuracy`], [`timing`], [`optimal_views`], [`smoothness`],
-//!   [`visibility_models`]), each with its section of the results page ([`page`]);
+//! - one module per experiment ([`accuracy`], [`timing`], [`scaling`], [`optimal_views`],
+//!   [`smoothness`], [`visibility_models`]), each with its section of the results page ([`page`]);
 //! - [`planning`]: the planning experiments' set-up (map variants, the warehouse world, field
 //!   builds); the planning binaries (`map_warehouse`, `rrt`, `trajopt`, `plan_eval`) still take
 //!   the older [`CommonArgs`] (`--config`, `--quick`, `--out DIR`, `--figures DIR`).
@@ -19,6 +19,7 @@ pub mod paper;
 #[cfg(feature = "colmap")]
 pub mod pipeline;
 pub mod planning;
+pub mod scaling;
 pub mod smoothness;
 #[cfg(test)]
 mod testdir;

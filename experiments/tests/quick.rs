@@ -44,9 +44,10 @@ fn config(name: &str) -> String {
 fn quick_experiments_write_results_figures_and_the_page() {
     let root = TempDir::new("quick");
     let (res, fig) = (root.0.join("results"), root.0.join("figures"));
-    let bins: [(&str, &str); 5] = [
+    let bins: [(&str, &str); 6] = [
         (env!("CARGO_BIN_EXE_accuracy"), "accuracy"),
         (env!("CARGO_BIN_EXE_timing"), "timing"),
+        (env!("CARGO_BIN_EXE_scaling"), "scaling"),
         (env!("CARGO_BIN_EXE_optimal_views"), "optimal_views"),
         (env!("CARGO_BIN_EXE_smoothness"), "smoothness"),
         (env!("CARGO_BIN_EXE_visibility_models"), "visibility_models"),
@@ -69,6 +70,8 @@ fn quick_experiments_write_results_figures_and_the_page() {
     }
     for f in [
         "sim_orient_boxplot_det.png",
+        "scaling_query.png",
+        "scaling_build.png",
         "sim_viz_two_walls_trace_PC.svg",
         "cont_motion_info_rotation_det.png",
         "sigmoid_vis.png",
@@ -86,6 +89,8 @@ fn quick_experiments_write_results_figures_and_the_page() {
         "tb:sim_complexity",
         "sim_orient_boxplot",
         "cont_motion_info",
+        "How the cost grows",
+        "Cost grows with N_s",
         "reproduced",
     ] {
         assert!(page.contains(section), "page lacks {section}");

@@ -49,6 +49,7 @@ pub fn stages(quick: bool) -> Vec<Stage> {
     for exp in [
         "accuracy",
         "timing",
+        "scaling",
         "optimal_views",
         "smoothness",
         "visibility_models",
