@@ -18,4 +18,8 @@ pub struct Config {
     pub repetitions: usize,
     /// Maps in the paper's notation.
     pub maps: Vec<String>,
+    /// Timed passes of each machine-limit kernel (the best is kept).
+    pub limit_passes: usize,
+    /// Total size of the triad's three arrays (MB; far above the caches).
+    pub triad_mb: f64,
 }

@@ -51,6 +51,7 @@ pub fn table(rows: &[Row], config: &Config) -> Result<String> {
         }
         md.push('\n');
     }
+    md.push_str(&limits_table(rows));
     let lattice = crate::paper_lattice();
     let reps = config.repetitions.max(1);
     md.push_str(&format!(
@@ -74,4 +75,53 @@ pub fn table(rows: &[Row], config: &Config) -> Result<String> {
         ));
     }
     Ok(md)
+}
+
+/// Each build and query against the machine's limits measured in the same run.
+pub fn limits_table(rows: &[Row]) -> String {
+    let f = |v: f64| format_number(v, 2);
+    let limit = |m: &str| {
+        rows.iter()
+            .find(|r| r.map == super::run::LIMITS && r.metric == m)
+    };
+    let mut md = String::from(
+        "\nAgainst the machine's limits (measured in this run on one core, best of the passes):",
+    );
+    match (limit("fma_peak"), limit("exp_rate"), limit("triad")) {
+        (Some(p), Some(e), Some(t)) => md.push_str(&format!(
+            " f64 FMA peak {} GFLOP/s (GEMM micro-kernel), exp {} G/s (`fastexp`), triad bandwidth {} GB/s ({} MB arrays).\n\n",
+            f(p.gflops),
+            f(e.exps_per_s / 1e9),
+            f(t.gb_per_s),
+            f(t.bytes_read / 1e6)
+        )),
+        _ => md.push_str(" not measured.\n\n"),
+    }
+    md.push_str("| map | build: GEMM GFLOP/s | / peak x threads | exp G/s | / exp rate x threads |\n|---|---|---|---|---|\n");
+    for r in rows.iter().filter(|r| r.stage == "build" && r.map != "PC") {
+        md.push_str(&format!(
+            "| {} ({} threads) | {} | {} | {} | {} |\n",
+            r.map,
+            r.threads,
+            f(r.gflops),
+            f(r.peak_ratio),
+            f(r.exps_per_s / 1e9),
+            f(r.exp_ratio)
+        ));
+    }
+    md.push_str(
+        "\n| map | query | bytes read | GB/s | / triad bandwidth |\n|---|---|---|---|---|\n",
+    );
+    for r in rows.iter().filter(|r| r.stage == "query") {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            r.map,
+            r.metric,
+            r.bytes_read,
+            f(r.gb_per_s),
+            f(r.bw_ratio)
+        ));
+    }
+    md.push_str("\nBuild FLOPs count the products `S^T U` and the GP's solves only, over the whole build time (a lower bound of the products' own rate); bytes read count the factors of the 1 (fim: nearest) or 8 (det, mineig, trace: trilinear) lattice points, or the landmarks of the point cloud.\n");
+    md
 }

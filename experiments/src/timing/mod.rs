@@ -3,12 +3,20 @@
 //! point cloud and every map, over random poses. A query time is one pass over the poses divided
 //! by their number; we report the median and the 10th/90th percentiles over repetitions.
 //!
-//! One case per map (the point cloud first); cases run one after the other (they are timed).
+//! Beside each number, its place against the machine's limits measured in the same run (case
+//! `limits`, [`limits`]): a build's achieved GFLOP/s and exp/s against the single-core FMA peak
+//! and exp rate times its threads, a query's bytes read and GB/s against the triad bandwidth
+//! (the work counted from the sizes, [`work`]).
+//!
+//! One case per map (the limits first, then the point cloud); cases run one after the other
+//! (they are timed).
 
 pub mod claims;
 mod config;
+pub mod limits;
 mod markdown;
 mod run;
+pub mod work;
 
 pub use config::Config;
 pub use run::{Row, Setup};
@@ -30,7 +38,9 @@ impl Experiment for Timing {
         for m in &config.maps {
             m.parse::<crate::MapName>()?;
         }
-        Ok(std::iter::once("PC".to_string())
+        Ok([run::LIMITS, "PC"]
+            .into_iter()
+            .map(String::from)
             .chain(config.maps.iter().cloned())
             .collect())
     }
@@ -45,7 +55,9 @@ impl Experiment for Timing {
 
     fn run(map: &String, ctx: &Ctx<'_, Self>) -> Result<Vec<Row>> {
         let setup = ctx.setup()?;
-        if map == "PC" {
+        if map == run::LIMITS {
+            run::limits(setup)
+        } else if map == "PC" {
             run::point_cloud(setup)
         } else {
             run::field(map, setup)
@@ -53,13 +65,20 @@ impl Experiment for Timing {
     }
 
     fn tables(rows: &[Row], _: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
-        Ok(vec![TableOut::of("summary", rows)?])
+        let (limits, measured): (Vec<Row>, Vec<Row>) = run::with_ratios(rows)
+            .into_iter()
+            .partition(|r| r.map == run::LIMITS);
+        Ok(vec![
+            TableOut::of("summary", &measured)?,
+            TableOut::of("limits", &limits)?,
+        ])
     }
 
     fn documents(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<(String, String)>> {
+        let rows = run::with_ratios(rows);
         Ok(vec![(
             "table.md".into(),
-            markdown::table(rows, ctx.config)?,
+            markdown::table(&rows, ctx.config)?,
         )])
     }
 }

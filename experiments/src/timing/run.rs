@@ -7,6 +7,8 @@ use fif_core::{FactorKind, InformationMap, Lattice, Metric, PointCloudMap, Pose,
 use serde::{Deserialize, Serialize};
 
 use super::Config;
+use super::limits::{exp_rate, fma_peak_gflops, triad_gbs};
+use super::work::{build_work, field_query_bytes, point_cloud_query_bytes};
 use crate::harness::Result;
 
 /// One measurement: a build or a query kind of one map.
@@ -32,6 +34,26 @@ pub struct Row {
     pub bytes: f64,
     /// Memory per lattice point (bytes; field builds only).
     pub bytes_per_voxel: f64,
+    /// Threads of the build (builds and limits; 0 for queries, which run on one thread).
+    pub threads: u64,
+    /// Achieved GFLOP/s of the build's products (FLOPs counted from the sizes, [`super::work`],
+    /// over the whole build time; a lower bound of the products' own rate). For the `limits`
+    /// row `fma_peak`: the measured single-core peak.
+    pub gflops: f64,
+    /// `gflops` over the measured peak times `threads` (filled when the tables are made).
+    pub peak_ratio: f64,
+    /// Achieved exp/s of a GP build (one exp per landmark and sample axis). For the `limits`
+    /// row `exp_rate`: the measured single-core rate.
+    pub exps_per_s: f64,
+    /// `exps_per_s` over the measured rate times `threads`.
+    pub exp_ratio: f64,
+    /// Bytes of factors (or landmarks) one query reads.
+    pub bytes_read: f64,
+    /// Achieved GB/s of a query (`bytes_read` per median time). For the `limits` row `triad`:
+    /// the measured single-core bandwidth.
+    pub gb_per_s: f64,
+    /// `gb_per_s` over the measured bandwidth.
+    pub bw_ratio: f64,
 }
 
 /// The setting: landmarks, lattice, poses, the point cloud.
@@ -41,6 +63,8 @@ pub struct Setup {
     poses: Vec<Pose>,
     pc: PointCloudMap,
     reps: usize,
+    limit_passes: usize,
+    triad_mb: f64,
 }
 
 impl Setup {
@@ -58,6 +82,8 @@ impl Setup {
             lattice: s.lattice,
             poses: s.poses,
             reps: config.repetitions.max(1),
+            limit_passes: config.limit_passes.max(1),
+            triad_mb: config.triad_mb,
         })
     }
 }
@@ -94,6 +120,41 @@ fn query_row(map: &str, metric: &str, t: (f64, f64, f64), reps: usize) -> Row {
         build_s: f64::NAN,
         bytes: f64::NAN,
         bytes_per_voxel: f64::NAN,
+        ..Row::limits_free()
+    }
+}
+
+impl Row {
+    /// The new columns, not measured (NaN; 0 threads).
+    fn limits_free() -> Row {
+        let nan = f64::NAN;
+        Row {
+            map: String::new(),
+            stage: String::new(),
+            metric: String::new(),
+            median_us: nan,
+            p10_us: nan,
+            p90_us: nan,
+            n: 0,
+            build_s: nan,
+            bytes: nan,
+            bytes_per_voxel: nan,
+            threads: 0,
+            gflops: nan,
+            peak_ratio: nan,
+            exps_per_s: nan,
+            exp_ratio: nan,
+            bytes_read: nan,
+            gb_per_s: nan,
+            bw_ratio: nan,
+        }
+    }
+
+    /// This query row with `bytes` read per query.
+    fn reading(mut self, bytes: f64) -> Row {
+        self.bytes_read = bytes;
+        self.gb_per_s = bytes / self.median_us / 1e3;
+        self
     }
 }
 
@@ -119,12 +180,14 @@ pub fn point_cloud(s: &Setup) -> Result<Vec<Row>> {
         build_s: 0.0,
         bytes: (s.landmarks.len() * 3 * 8) as f64,
         bytes_per_voxel: nan,
+        ..Row::limits_free()
     }];
+    let read = point_cloud_query_bytes(s.landmarks.len());
     let t = time_queries(&s.poses, s.reps, |p| fim00(&s.pc, p));
-    rows.push(query_row("PC", "fim", t, s.reps));
+    rows.push(query_row("PC", "fim", t, s.reps).reading(read));
     for m in [Metric::Det, Metric::MinEig, Metric::Trace] {
         let t = time_queries(&s.poses, s.reps, |p| ev(m, &s.pc, p));
-        rows.push(query_row("PC", m.name(), t, s.reps));
+        rows.push(query_row("PC", m.name(), t, s.reps).reading(read));
     }
     Ok(rows)
 }
@@ -136,6 +199,16 @@ pub fn field(map: &str, s: &Setup) -> Result<Vec<Row>> {
     let field = name.build(s.lattice, &s.landmarks)?;
     let secs = start.elapsed().as_secs_f64();
     let bytes = field.factor_bytes() as f64;
+    let n_v = fif_core::VisibilityApprox::len(field.model());
+    let kind = field.kind();
+    let work = build_work(
+        n_v,
+        kind,
+        map.starts_with("G-"),
+        s.lattice.len(),
+        s.landmarks.len(),
+    );
+    let threads = rayon::current_num_threads() as u64;
     let mut rows = vec![Row {
         map: map.into(),
         stage: "build".into(),
@@ -147,18 +220,88 @@ pub fn field(map: &str, s: &Setup) -> Result<Vec<Row>> {
         build_s: secs,
         bytes,
         bytes_per_voxel: bytes / s.lattice.len() as f64,
+        threads,
+        gflops: work.flops / secs / 1e9,
+        exps_per_s: if work.exps > 0.0 {
+            work.exps / secs
+        } else {
+            f64::NAN
+        },
+        ..Row::limits_free()
     }];
+    let read = |trilinear: bool| field_query_bytes(n_v, kind, trilinear, 8);
     let near = field.at(QueryAt::Nearest);
     let tri = field.at(QueryAt::Trilinear);
     if name.kind() == Some(FactorKind::Information) {
         let t = time_queries(&s.poses, s.reps, |p| fim00(&near, p));
-        rows.push(query_row(map, "fim", t, s.reps));
+        rows.push(query_row(map, "fim", t, s.reps).reading(read(false)));
         for m in [Metric::Det, Metric::MinEig] {
             let t = time_queries(&s.poses, s.reps, |p| ev(m, &tri, p));
-            rows.push(query_row(map, m.name(), t, s.reps));
+            rows.push(query_row(map, m.name(), t, s.reps).reading(read(true)));
         }
     }
     let t = time_queries(&s.poses, s.reps, |p| ev(Metric::Trace, &tri, p));
-    rows.push(query_row(map, "trace", t, s.reps));
+    rows.push(query_row(map, "trace", t, s.reps).reading(read(true)));
     Ok(rows)
+}
+
+/// The `limits` case: the measured single-core FMA peak, exp rate and triad bandwidth (map
+/// `limits`, stage `limit`; `median_us` is the best pass).
+pub fn limits(s: &Setup) -> Result<Vec<Row>> {
+    let row = |metric: &str, l: super::limits::Limit| Row {
+        map: LIMITS.into(),
+        stage: "limit".into(),
+        metric: metric.into(),
+        median_us: l.seconds * 1e6,
+        n: s.limit_passes as u64,
+        threads: 1,
+        ..Row::limits_free()
+    };
+    let fma = fma_peak_gflops(20_000, s.limit_passes);
+    let exp = exp_rate(4096, 2000, s.limit_passes);
+    let elements = ((s.triad_mb * 1e6 / 24.0) as usize).max(1024);
+    let triad = triad_gbs(elements, s.limit_passes);
+    Ok(vec![
+        Row {
+            gflops: fma.value,
+            ..row("fma_peak", fma)
+        },
+        Row {
+            exps_per_s: exp.value,
+            ..row("exp_rate", exp)
+        },
+        Row {
+            gb_per_s: triad.value,
+            bytes_read: (elements * 24) as f64,
+            ..row("triad", triad)
+        },
+    ])
+}
+
+/// The map name of the limits case.
+pub const LIMITS: &str = "limits";
+
+/// Fills the ratio columns of `rows` from its `limits` rows (NaN where a limit is missing).
+pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
+    let limit = |metric: &str, f: fn(&Row) -> f64| {
+        rows.iter()
+            .find(|r| r.map == LIMITS && r.metric == metric)
+            .map_or(f64::NAN, f)
+    };
+    let peak = limit("fma_peak", |r| r.gflops);
+    let exp = limit("exp_rate", |r| r.exps_per_s);
+    let bw = limit("triad", |r| r.gb_per_s);
+    rows.iter()
+        .map(|r| {
+            let mut r = r.clone();
+            if r.stage == "build" {
+                let t = r.threads.max(1) as f64;
+                r.peak_ratio = r.gflops / (peak * t);
+                r.exp_ratio = r.exps_per_s / (exp * t);
+            } else if r.stage == "query" {
+                r.bw_ratio = r.gb_per_s / bw;
+            }
+            r
+        })
+        .collect()
 }

@@ -1,0 +1,145 @@
+//! The machine's limits, measured here on one core (not read from a datasheet): the f64 FMA
+//! peak of a register-blocked GEMM micro-kernel, the rate of the crate's vectorised `exp`
+//! (`fif_core::fastexp`, the one the GP build uses), and the memory bandwidth of a STREAM-like
+//! triad `a = b + s c` over arrays far larger than the caches. Each is the best of a few passes
+//! (the limit is what the machine can do, not what it did on average).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use fif_core::fastexp::exp_fused;
+use fif_core::simd::dispatch_fma;
+
+/// Rows of the micro-kernel's accumulator block.
+const MR: usize = 12;
+/// Columns (one AVX-512 register of f64).
+const NR: usize = 8;
+/// Depth of one kernel call (the panels stay in L1: `K (MR + NR) * 8` bytes = 20 KB).
+const K: usize = 128;
+
+/// One measured limit: its value and the seconds of the best pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limit {
+    /// GFLOP/s, exp/s or GB/s.
+    pub value: f64,
+    /// Seconds of the best pass.
+    pub seconds: f64,
+}
+
+/// The best (shortest) of `passes` timed runs of `f`, with the work `f` does per run.
+fn best(passes: usize, work: f64, mut f: impl FnMut() -> f64) -> Limit {
+    let mut t = f64::INFINITY;
+    for _ in 0..passes.max(1) {
+        let start = Instant::now();
+        black_box(f());
+        t = t.min(start.elapsed().as_secs_f64());
+    }
+    Limit {
+        value: work / t,
+        seconds: t,
+    }
+}
+
+/// `C (MR x NR) = sum_k a_k b_k^T` over packed panels `a` (`K x MR`) and `b` (`K x NR`): the
+/// inner kernel of a GEMM, the accumulators in registers (a flat block indexed `i NR + j`, so
+/// that the `j` loop becomes one vector FMA per row).
+#[inline(always)]
+fn micro_kernel(a: &[f64], b: &[f64], fma: bool) -> f64 {
+    let mut c = [0.0f64; MR * NR];
+    let (a, b) = (&a[..K * MR], &b[..K * NR]);
+    for k in 0..K {
+        for i in 0..MR {
+            let x = a[k * MR + i];
+            for j in 0..NR {
+                let (y, acc) = (b[k * NR + j], c[i * NR + j]);
+                c[i * NR + j] = if fma { x.mul_add(y, acc) } else { x * y + acc };
+            }
+        }
+    }
+    c.iter().sum()
+}
+
+/// The single-core f64 peak (GFLOP/s) of the GEMM micro-kernel: `calls` calls per pass, 2 FLOPs
+/// per multiply-add.
+pub fn fma_peak_gflops(calls: usize, passes: usize) -> Limit {
+    let a: Vec<f64> = (0..K * MR).map(|i| 1.0 + (i % 7) as f64 * 1e-3).collect();
+    let b: Vec<f64> = (0..K * NR).map(|i| 1.0 - (i % 5) as f64 * 1e-3).collect();
+    let flops = (2 * MR * NR * K * calls) as f64;
+    best(passes, flops / 1e9, || {
+        dispatch_fma(
+            #[inline(always)]
+            |fma| {
+                let mut s = 0.0;
+                for _ in 0..calls {
+                    s += micro_kernel(black_box(&a), black_box(&b), fma);
+                }
+                s
+            },
+        )
+    })
+}
+
+/// The single-core rate (exp/s) of `fif_core::fastexp::exp_fused` over a vector of `n` values,
+/// `rounds` times per pass.
+pub fn exp_rate(n: usize, rounds: usize, passes: usize) -> Limit {
+    let x: Vec<f64> = (0..n).map(|i| -8.0 * i as f64 / n.max(1) as f64).collect();
+    let mut out = vec![0.0; n];
+    best(passes, (n * rounds) as f64, || {
+        dispatch_fma(
+            #[inline(always)]
+            |fma| {
+                for _ in 0..rounds {
+                    for (o, v) in out.iter_mut().zip(black_box(&x)) {
+                        *o = exp_fused(*v, fma);
+                    }
+                    black_box(&mut out);
+                }
+                out[n / 2]
+            },
+        )
+    })
+}
+
+/// The single-core memory bandwidth (GB/s) of the triad `a = b + s c` over arrays of `n` f64
+/// (24 bytes moved per element, the STREAM convention: no write-allocate traffic counted).
+pub fn triad_gbs(n: usize, passes: usize) -> Limit {
+    let b = vec![1.0f64; n];
+    let c = vec![2.0f64; n];
+    let mut a = vec![0.0f64; n];
+    let s = black_box(0.5);
+    best(passes, (24 * n) as f64 / 1e9, || {
+        fif_core::simd::dispatch(
+            #[inline(always)]
+            || {
+                for ((o, x), y) in a.iter_mut().zip(&b).zip(&c) {
+                    *o = x + s * y;
+                }
+                black_box(&mut a);
+                a[n / 2]
+            },
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_kernels_compute_what_they_count() {
+        // The micro-kernel is a product of panels: with ones it sums K per accumulator.
+        let (a, b) = (vec![1.0; K * MR], vec![1.0; K * NR]);
+        assert_eq!(micro_kernel(&a, &b, false), (K * MR * NR) as f64);
+        assert_eq!(micro_kernel(&a, &b, true), (K * MR * NR) as f64);
+        for l in [
+            fma_peak_gflops(10, 2),
+            exp_rate(256, 2, 2),
+            triad_gbs(1024, 2),
+        ] {
+            assert!(
+                l.value.is_finite() && l.value > 0.0 && l.seconds > 0.0,
+                "{l:?}"
+            );
+        }
+    }
+}
