@@ -3,8 +3,8 @@
 //! - [`harness`]: the [`harness::Experiment`] trait and the one runner (CLI, config + quick
 //!   overlay, resume per case, parallel cases, `--shard`, provenance, tables from rows);
 //! - [`layout`]: the only code that knows result paths; [`paper`]: the paper's numbers;
-//! - one module per experiment ([`accuracy`], [`timing`], [`optimal_views`], [`smoothness`],
-//!   [`visibility_models`]), each with its section of the results page ([`page`]);
+//! - one module per experiment ([`accuracy`], [`timing`], [`scaling`], [`optimal_views`],
+//!   [`smoothness`], [`visibility_models`]), each with its section of the results page ([`page`]);
 //! - Section VI-B on the same harness: [`map_warehouse`] (COLMAP maps of both scene conditions),
 //!   [`rrt`], [`trajopt`], [`plan_eval`] (localization of the planned runs), over
 //!   [`planning`] (map variants, field builds), [`worlds`] (condition x landmark set, made on
@@ -29,6 +29,7 @@ pub mod plan_eval;
 pub mod planning;
 pub mod rrt;
 pub mod run_files;
+pub mod scaling;
 pub mod smoothness;
 #[cfg(test)]
 mod testdir;

@@ -63,6 +63,7 @@ pub fn stages(quick: bool) -> Vec<Stage> {
     for exp in [
         "accuracy",
         "timing",
+        "scaling",
         "optimal_views",
         "smoothness",
         "visibility_models",
