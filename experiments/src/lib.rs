@@ -11,6 +11,7 @@
 //! - shared helpers: map names in the paper's notation ([`MapName`]), statistics, progress.
 
 pub mod accuracy;
+pub mod figure_names;
 pub mod harness;
 pub mod layout;
 pub mod optimal_views;

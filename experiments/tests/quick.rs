@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use fif_experiments::figure_names::{SIM_FIGURES, matches};
+
 fn run(bin: &str, args: &[&str]) {
     let out = Command::new(bin).args(args).output().expect("runs");
     assert!(
@@ -67,15 +69,29 @@ fn quick_experiments_write_results_figures_and_the_page() {
         exists(&out.join("summary.parquet"));
         exists(&out.join("run.json"));
     }
-    for f in [
-        "sim_orient_boxplot_det.png",
-        "sim_viz_two_walls_trace_PC.svg",
-        "cont_motion_info_rotation_det.png",
-        "sigmoid_vis.png",
-        "visibility_fits.svg",
-    ] {
-        exists(&fig.join(f));
+    // The files written are exactly the figure table's: every PNG has a row, every row a PNG
+    // (and its SVG twin).
+    let pngs: Vec<String> = std::fs::read_dir(&fig)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|n| n.strip_suffix(".png").map(str::to_string))
+        .collect();
+    for stem in &pngs {
+        assert!(
+            SIM_FIGURES.iter().any(|f| matches(f.pattern, stem)),
+            "{stem}.png is not in the figure table"
+        );
+        exists(&fig.join(format!("{stem}.svg")));
     }
+    for f in SIM_FIGURES {
+        assert!(
+            pngs.iter().any(|s| matches(f.pattern, s)),
+            "no file of {} ({})",
+            f.pattern,
+            f.experiment
+        );
+    }
+    exists(&res.join("optimal_views/views.csv"));
     run(
         env!("CARGO_BIN_EXE_results_page"),
         &["--results", res.to_str().unwrap()],
@@ -87,6 +103,8 @@ fn quick_experiments_write_results_figures_and_the_page() {
         "sim_orient_boxplot",
         "cont_motion_info",
         "reproduced",
+        "Highlights of Section VI-A",
+        "failure case (f)",
     ] {
         assert!(page.contains(section), "page lacks {section}");
     }

@@ -6,10 +6,12 @@
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
+use crate::boxplot::BoxPlot;
+use crate::line::LineChart;
+use crate::quiver::{ColourBar, Quiver};
 use crate::{ReportError, Result};
 
 static FONTS: Once = Once::new();
@@ -25,7 +27,7 @@ pub fn register_fonts() {
 }
 
 /// A named line.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     /// Legend text.
     pub name: String,
@@ -35,7 +37,7 @@ pub struct Series {
 
 /// An arrow of a top-view quiver plot: from `(x, y)` along `(dx, dy)`, coloured by `value` in
 /// `[0, 1]` (brighter is larger).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arrow {
     /// Tail x.
     pub x: f64,
@@ -47,15 +49,18 @@ pub struct Arrow {
     pub dy: f64,
     /// Colour value in `[0, 1]`.
     pub value: f64,
+    /// Elevation of the view above the horizontal plane (deg; views steeper than
+    /// [`crate::quiver::STEEP_DEG`] are ringed).
+    pub elevation_deg: f64,
 }
 
-const SIZE: (u32, u32) = (900, 620);
-
-/// Draws with `$draw` (a closure taking a `DrawingArea`) into `$stem.png` and `$stem.svg`.
+/// Draws with `$draw` (a closure taking a `DrawingArea`) into `$stem.png` and `$stem.svg` of
+/// `$size` pixels.
 macro_rules! render_both {
-    ($stem:expr, $draw:expr) => {{
+    ($stem:expr, $size:expr, $draw:expr) => {{
         register_fonts();
         let stem: &Path = $stem;
+        let size: (u32, u32) = $size;
         if let Some(dir) = stem.parent() {
             std::fs::create_dir_all(dir).map_err(|e| ReportError::Io {
                 path: dir.display().to_string(),
@@ -71,7 +76,7 @@ macro_rules! render_both {
             why,
         };
         {
-            let root = BitMapBackend::new(&tp, SIZE).into_drawing_area();
+            let root = BitMapBackend::new(&tp, size).into_drawing_area();
             let r: std::result::Result<(), String> = ($draw)(root);
             if let Err(why) = r {
                 let _ = std::fs::remove_file(&tp);
@@ -79,7 +84,7 @@ macro_rules! render_both {
             }
         }
         {
-            let root = SVGBackend::new(&ts, SIZE).into_drawing_area();
+            let root = SVGBackend::new(&ts, size).into_drawing_area();
             let r: std::result::Result<(), String> = ($draw)(root);
             if let Err(why) = r {
                 let _ = std::fs::remove_file(&ts);
@@ -93,88 +98,8 @@ macro_rules! render_both {
     }};
 }
 
-fn s<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
-}
-
-fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
-    let pts = series
-        .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|(x, y)| x.is_finite() && y.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for &(x, y) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    }
-    if !x0.is_finite() {
-        return (0.0, 1.0, 0.0, 1.0);
-    }
-    // x exact (widened when degenerate), y padded by 5 %.
-    let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
-    let py = if y1 > y0 { (y1 - y0) * 0.05 } else { 0.5 };
-    (x0, x1, y0 - py, y1 + py)
-}
-
-fn draw_lines<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series],
-) -> std::result::Result<(), String> {
-    root.fill(&WHITE).map_err(s)?;
-    let (x0, x1, y0, y1) = bounds(series);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(14)
-        .x_label_area_size(44)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(s)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style(("sans-serif", 14))
-        .axis_desc_style(("sans-serif", 16))
-        .draw()
-        .map_err(s)?;
-    for (i, se) in series.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(
-                se.points
-                    .iter()
-                    .copied()
-                    .filter(|(x, y)| x.is_finite() && y.is_finite()),
-                color.stroke_width(2),
-            ))
-            .map_err(s)?
-            .label(se.name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
-            });
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(s)?;
-    root.present().map_err(s)
-}
-
-/// A line chart of `series` into `stem.png` / `stem.svg`.
+/// A line chart of `series` into `stem.png` / `stem.svg` (axes from the data, legend beside
+/// the plot; see [`LineChart`]).
 pub fn line_chart(
     stem: &Path,
     title: &str,
@@ -182,132 +107,41 @@ pub fn line_chart(
     y_label: &str,
     series: &[Series],
 ) -> Result<()> {
-    render_both!(stem, |root| draw_lines(
-        root, title, x_label, y_label, series
-    ))
+    line_charts(stem, &[LineChart::new(title, x_label, y_label, series)])
 }
 
-fn draw_boxes<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    title: &str,
-    y_label: &str,
-    groups: &[(String, Vec<f64>)],
-) -> std::result::Result<(), String> {
-    root.fill(&WHITE).map_err(s)?;
-    let all: Vec<f64> = groups
-        .iter()
-        .flat_map(|g| g.1.iter().copied())
-        .filter(|v| v.is_finite())
-        .collect();
-    // plotters' quartiles are f32.
-    let ymax = (all.iter().copied().fold(0.0f64, f64::max).max(1e-9) * 1.05) as f32;
-    let ymin = all.iter().copied().fold(0.0f64, f64::min) as f32;
-    let n = groups.len() as i32;
-    let names: Vec<String> = groups.iter().map(|g| g.0.clone()).collect();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(14)
-        .x_label_area_size(60)
-        .y_label_area_size(70)
-        .build_cartesian_2d((0..n).into_segmented(), ymin..ymax)
-        .map_err(s)?;
-    chart
-        .configure_mesh()
-        .y_desc(y_label)
-        .x_labels(groups.len().max(1))
-        .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
-                names.get(*i as usize).cloned().unwrap_or_default()
-            }
-            SegmentValue::Last => String::new(),
-        })
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 16))
-        .disable_x_mesh()
-        .draw()
-        .map_err(s)?;
-    chart
-        .draw_series(
-            groups
-                .iter()
-                .enumerate()
-                .filter(|(_, g)| !g.1.is_empty())
-                .map(|(i, g)| {
-                    Boxplot::new_vertical(SegmentValue::CenterOf(i as i32), &Quartiles::new(&g.1))
-                        .width(26)
-                        .style(Palette99::pick(i).stroke_width(2))
-                }),
-        )
-        .map_err(s)?;
-    root.present().map_err(s)
+/// Several line charts stacked in one figure (e.g. the same curves under two normalisations).
+pub fn line_charts(stem: &Path, panels: &[LineChart]) -> Result<()> {
+    render_both!(stem, crate::line::size(panels), |root| {
+        crate::line::draw_panels(root, panels)
+    })
 }
 
-/// Box plots (median, quartiles, whiskers at 1.5 IQR) of each group.
+/// Tukey box plots of each group (see [`BoxPlot`]).
 pub fn box_plot(
     stem: &Path,
     title: &str,
     y_label: &str,
     groups: &[(String, Vec<f64>)],
 ) -> Result<()> {
-    render_both!(stem, |root| draw_boxes(root, title, y_label, groups))
+    let b = BoxPlot {
+        title: title.into(),
+        y_label: y_label.into(),
+        groups: groups.to_vec(),
+    };
+    render_both!(stem, crate::boxplot::SIZE, |root| crate::boxplot::draw(
+        root, &b
+    ))
 }
 
-fn draw_quiver<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    title: &str,
-    landmarks: &[(f64, f64)],
-    arrows: &[Arrow],
-    area: [f64; 4],
-) -> std::result::Result<(), String> {
-    root.fill(&WHITE).map_err(s)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(14)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
-        .build_cartesian_2d(area[0]..area[1], area[2]..area[3])
-        .map_err(s)?;
-    chart
-        .configure_mesh()
-        .x_desc("x (m)")
-        .y_desc("y (m)")
-        .label_style(("sans-serif", 13))
-        .draw()
-        .map_err(s)?;
-    chart
-        .draw_series(
-            landmarks
-                .iter()
-                .map(|&(x, y)| Circle::new((x, y), 2, RGBColor(40, 90, 200).filled())),
-        )
-        .map_err(s)?;
-    chart
-        .draw_series(arrows.iter().map(|a| {
-            let v = a.value.clamp(0.0, 1.0);
-            // dark purple -> yellow
-            let c = RGBColor(
-                (60.0 + 190.0 * v) as u8,
-                (20.0 + 200.0 * v) as u8,
-                (90.0 - 60.0 * v) as u8,
-            );
-            PathElement::new(
-                vec![(a.x, a.y), (a.x + a.dx, a.y + a.dy)],
-                c.stroke_width(2),
-            )
-        }))
-        .map_err(s)?;
-    chart
-        .draw_series(
-            arrows
-                .iter()
-                .map(|a| Circle::new((a.x, a.y), 2, BLACK.filled())),
-        )
-        .map_err(s)?;
-    root.present().map_err(s)
+/// A top-view quiver plot (see [`Quiver`]).
+pub fn quiver(stem: &Path, q: &Quiver) -> Result<()> {
+    render_both!(stem, q.size(), |root| crate::quiver::draw(root, q))
 }
 
-/// A top-view quiver plot: landmarks as dots, one arrow per position (e.g. the optimal view).
-/// `area` is `[x_min, x_max, y_min, y_max]`.
+/// A top-view quiver plot: landmarks as dots, one arrow per position (e.g. the optimal view),
+/// coloured by `value` on a bar from 0 (smallest) to 1 (largest). `area` is `[x_min, x_max,
+/// y_min, y_max]`.
 pub fn quiver_plot(
     stem: &Path,
     title: &str,
@@ -315,9 +149,20 @@ pub fn quiver_plot(
     arrows: &[Arrow],
     area: [f64; 4],
 ) -> Result<()> {
-    render_both!(stem, |root| draw_quiver(
-        root, title, landmarks, arrows, area
-    ))
+    quiver(
+        stem,
+        &Quiver {
+            title: title.into(),
+            landmarks: landmarks.to_vec(),
+            arrows: arrows.to_vec(),
+            area,
+            colour_bar: ColourBar {
+                label: "value (0: smallest, 1: largest)".into(),
+                lo: 0.0,
+                hi: 1.0,
+            },
+        },
+    )
 }
 
 /// The cumulative distribution of `values` as `(x, percent of values <= x)` on `n` steps of
@@ -372,6 +217,7 @@ mod tests {
                 dx: 0.3,
                 dy: 0.0,
                 value: 0.5,
+                elevation_deg: 0.0,
             }],
             [-5.0, 5.0, -5.0, 5.0],
         )

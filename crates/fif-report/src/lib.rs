@@ -6,15 +6,28 @@
 //!   read back, and rendered as Markdown (tables in the results page are generated from data,
 //!   never typed in).
 //! - [`figure`]: line charts, box plots, quiver (top-view arrow) plots and cumulative histograms,
-//!   each written as PNG and SVG with a bundled font (no system fonts needed).
+//!   each written as PNG and SVG with a bundled font (no system fonts needed). Each kind is a
+//!   spec that computes what it draws, so tests check it without pixels: [`line::LineChart`],
+//!   [`boxplot::BoxPlot`], [`quiver::Quiver`], [`top_view::TopView`]; axis ranges come from the
+//!   data ([`axis`]), legends sit beside the plot ([`legend`]), colours from [`palette`].
 //! - [`provenance`]: the `run.json` beside every result: config, seed, git revision, machine.
 
+#[cfg(test)]
+mod audit;
+pub mod axis;
+pub mod boxplot;
 pub mod figure;
+pub mod legend;
+pub mod line;
+pub mod palette;
 pub mod provenance;
+pub mod quiver;
 pub mod table;
 pub mod top_view;
 
-pub use figure::{Arrow, Series, box_plot, cumulative, line_chart, quiver_plot};
+pub use figure::{
+    Arrow, Series, box_plot, cumulative, line_chart, line_charts, quiver, quiver_plot,
+};
 pub use provenance::RunInfo;
 pub use table::Table;
 

@@ -1,7 +1,8 @@
 //! Top-view (x-y) plan figures for the planning experiments (the paper's Figs. `rrt_r2_a20_top`,
 //! `rrt_vert_top` and the trajectory-optimisation views): obstacle footprints, landmarks, a
 //! thin edge set (e.g. an RRT* tree), coloured point sets (e.g. tree vertices), labelled paths,
-//! heading arrows along them, and start/goal markers, with a legend.
+//! heading arrows along them, and start/goal markers, with a legend in a column to the right
+//! of the plot (never over the plan).
 //!
 //! Written as PNG and SVG through the same drawing code with the bundled font (see
 //! [`crate::figure`]); the files are drawn into temporaries and renamed only on success.
@@ -17,6 +18,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor;
 
 use crate::figure::register_fonts;
+use crate::legend::{self, Entry, Swatch};
 use crate::{ReportError, Result};
 
 /// A heading arrow: from `from` to `to` (plot coordinates), in the colour of path `path`.
@@ -108,7 +110,9 @@ fn draw<DB: DrawingBackend>(
     v: &TopView,
 ) -> std::result::Result<(), String> {
     root.fill(&WHITE).map_err(s)?;
-    let mut chart = ChartBuilder::on(&root)
+    let lw = legend::width(&legend_entries(v));
+    let (plot, side) = root.split_horizontally(root.dim_in_pixel().0.saturating_sub(lw));
+    let mut chart = ChartBuilder::on(&plot)
         .caption(&v.title, ("sans-serif", 20))
         .margin(14)
         .x_label_area_size(40)
@@ -154,7 +158,7 @@ fn draw<DB: DrawingBackend>(
         )
         .map_err(s)?;
     let n_paths = v.paths.len();
-    for (i, (name, pts)) in v.point_sets.iter().enumerate() {
+    for (i, (_, pts)) in v.point_sets.iter().enumerate() {
         let c = colour(n_paths + i);
         chart
             .draw_series(
@@ -162,11 +166,9 @@ fn draw<DB: DrawingBackend>(
                     .filter(|p| finite2(p))
                     .map(move |p| Circle::new((p[0], p[1]), 2, c.mix(0.7).filled())),
             )
-            .map_err(s)?
-            .label(name.clone())
-            .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+            .map_err(s)?;
     }
-    for (i, (name, pts)) in v.paths.iter().enumerate() {
+    for (i, (_, pts)) in v.paths.iter().enumerate() {
         let c = colour(i);
         let line: Vec<(f64, f64)> = pts
             .iter()
@@ -175,9 +177,7 @@ fn draw<DB: DrawingBackend>(
             .collect();
         chart
             .draw_series(LineSeries::new(line.clone(), c.stroke_width(3)))
-            .map_err(s)?
-            .label(name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3)));
+            .map_err(s)?;
         chart
             .draw_series(line.into_iter().map(|p| Circle::new(p, 3, c.filled())))
             .map_err(s)?;
@@ -226,26 +226,43 @@ fn draw<DB: DrawingBackend>(
             )))
             .map_err(s)?;
     }
-    if !v.paths.is_empty() || !v.point_sets.is_empty() {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(s)?;
-    }
+    legend::draw(&side, &legend_entries(v), 40)?;
     root.present().map_err(s)
 }
 
+/// The legend: point sets, then paths, in their colours (a set or path with no finite point
+/// says "no data").
+fn legend_entries(v: &TopView) -> Vec<Entry> {
+    let rgb = |c: RGBAColor| RGBColor(c.0, c.1, c.2);
+    let n_paths = v.paths.len();
+    let sets = v
+        .point_sets
+        .iter()
+        .enumerate()
+        .map(|(i, (name, pts))| Entry {
+            name: name.clone(),
+            swatch: Swatch::Dot(rgb(colour(n_paths + i))),
+            drawn: pts.iter().filter(|p| finite2(p)).count(),
+        });
+    let paths = v.paths.iter().enumerate().map(|(i, (name, pts))| Entry {
+        name: name.clone(),
+        swatch: Swatch::Line {
+            colour: rgb(colour(i)),
+            width: 3,
+            dashed: false,
+        },
+        drawn: pts.iter().filter(|p| finite2(p)).count(),
+    });
+    sets.chain(paths).collect()
+}
+
 /// Pixel size: the plan's aspect ratio at 1000 px width (clamped to 400-1000 px height) plus
-/// room for the axes and the caption.
+/// room for the axes and the caption, plus the legend column to the right of the plot.
 fn size(v: &TopView) -> (u32, u32) {
     let w = (v.x_range[1] - v.x_range[0]).abs().max(1e-9);
     let h = (v.y_range[1] - v.y_range[0]).abs();
     let ph = (900.0 * h / w).clamp(400.0, 1000.0) as u32;
-    (1000, ph + 110)
+    (1000 + legend::width(&legend_entries(v)), ph + 110)
 }
 
 /// Markers at one spot share a triangle and a label: `[("bottom start", p), ("diagonal start",
@@ -341,6 +358,19 @@ mod tests {
         let svg = std::fs::read_to_string(&files[1]).expect("svg");
         assert!(svg.contains("GP-det") && svg.contains("goal"));
         assert!(files[1].ends_with("rrt_top.v1.svg"));
+        // the legend sits right of the plot: its labels start beyond the plot's width
+        let dims = size(&v);
+        let drawn = crate::audit::texts(dims, |root| draw(root, &v));
+        assert!(crate::audit::clipped(&drawn, dims).is_empty());
+        let plot_w = dims.0 - legend::width(&legend_entries(&v));
+        let label = drawn
+            .iter()
+            .find(|t| t.1 == "GP-det")
+            .expect("legend entry");
+        assert!(
+            label.0[0] >= plot_w as i32,
+            "{label:?} inside the plot ({plot_w} px)"
+        );
         // A degenerate range is an error, with nothing written.
         let bad = TopView::new("bad", [1.0, 1.0], [0.0, 1.0]);
         assert!(top_view(&dir.join("bad"), &bad).is_err());

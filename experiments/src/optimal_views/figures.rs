@@ -1,16 +1,14 @@
-//! Figs. `sim_orient_boxplot_<metric>` (from the rows) and `sim_viz_<layout>_<metric>_<map>`
-//! (top views of the optimal views over structured layouts, positions on a 1 m grid at z = 0).
+//! Figs. `sim_orient_boxplot_<metric>` (Tukey box plots of the rows) and
+//! `sim_viz_<layout>_<metric>_<map>` (top views of the optimal views over structured layouts,
+//! drawn from `views.csv`; see [`super::views`]).
 
-use fif_core::map::SampledAt;
-use fif_core::{Metric, QueryAt, Vector3};
-use fif_report::{Arrow, box_plot, quiver_plot};
-use rayon::prelude::*;
+use fif_report::quiver::{ColourBar, Quiver};
+use fif_report::{Arrow, Table, box_plot, quiver};
 
 use super::OptimalViews;
 use super::run::{METRICS, Row, groups};
-use super::search::best_axis;
-use crate::MapName;
-use crate::harness::{Ctx, Result};
+use crate::figure_names::{self, FigureKind};
+use crate::harness::{Ctx, HarnessError, Result};
 
 /// One box plot per metric: every map's angles.
 pub fn box_plots(rows: &[Row], ctx: &Ctx<'_, OptimalViews>) -> Result<()> {
@@ -23,8 +21,11 @@ pub fn box_plots(rows: &[Row], ctx: &Ctx<'_, OptimalViews>) -> Result<()> {
             .map(|g| (g.0.to_string(), g.2.clone()))
             .collect();
         box_plot(
-            &ctx.layout.figure(&format!("sim_orient_boxplot_{name}")),
-            &format!("Optimal-view difference to the point cloud ({name})"),
+            &ctx.layout
+                .figure(&figure_names::stem(FigureKind::OrientBoxplot, &[name])?),
+            &format!(
+                "Optimal-view difference to the point cloud ({name}); Tukey boxes, circles: outliers"
+            ),
             "angle to the PC optimum (deg)",
             &g,
         )?;
@@ -32,72 +33,65 @@ pub fn box_plots(rows: &[Row], ctx: &Ctx<'_, OptimalViews>) -> Result<()> {
     Ok(())
 }
 
-/// The arrows of one top view: the best axis at every grid position, values scaled to [0, 1].
-fn arrows(grid: &[Vector3], best: &[(Vector3, f64)]) -> Vec<Arrow> {
-    let vmax = best.iter().map(|b| b.1).fold(f64::NEG_INFINITY, f64::max);
-    let vmin = best.iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
-    grid.iter()
-        .zip(best)
-        .map(|(t, (z, v))| Arrow {
-            x: t.x,
-            y: t.y,
-            dx: 0.7 * z.x,
-            dy: 0.7 * z.y,
-            value: if vmax > vmin {
-                (v - vmin) / (vmax - vmin)
-            } else {
-                1.0
-            },
-        })
-        .collect()
+fn err(e: fif_report::ReportError) -> HarnessError {
+    HarnessError::Table(e.to_string())
 }
 
-/// Fig. `sim_viz`: per layout, map and metric (trace, det).
+/// Fig. `sim_viz`: one top view per (layout, metric, map) of `views.csv`, segments 0.7 m long
+/// along the horizontal part of the optimal axis, coloured by the metric's value on a bar
+/// spanning that figure's values.
 pub fn top_views(ctx: &Ctx<'_, OptimalViews>) -> Result<()> {
+    let t = Table::read_csv(&ctx.results().join("views.csv")).map_err(err)?;
+    let strs = |c: &str| t.str_column(c).map_err(err);
+    let nums = |c: &str| t.f64_column(c).map_err(err);
+    let (layouts, maps, metrics) = (strs("layout")?, strs("map")?, strs("metric")?);
+    let (x, y, ax, ay) = (nums("x")?, nums("y")?, nums("axis_x")?, nums("axis_y")?);
+    let (elev, value) = (nums("elevation_deg")?, nums("value")?);
     let cfg = ctx.config;
-    let coarse = fif_sim::sphere_axes(cfg.coarse_axes.max(8));
-    let lattice = crate::paper_lattice();
-    let rounds = cfg.refine_rounds.min(2);
-    let grid: Vec<Vector3> = (-4..=4)
-        .flat_map(|x| (-4..=4).map(move |y| Vector3::new(x as f64, y as f64, 0.0)))
-        .collect();
     for layout in &cfg.layouts {
         let lm = fif_sim::named_layout(layout, cfg.layout_landmarks, cfg.landmark_seed)
-            .ok_or_else(|| format!("unknown layout {layout}"))?;
+            .ok_or_else(|| HarnessError::Experiment(format!("unknown layout {layout}")))?;
         let top: Vec<(f64, f64)> = lm.iter().map(|p| (p.x, p.y)).collect();
-        let pc = crate::point_cloud(&lm)?;
-        let pc_near = SampledAt {
-            map: &pc,
-            lattice,
-            at: QueryAt::Nearest,
-        };
-        for name in &cfg.layout_maps {
-            let m: MapName = name.parse()?;
-            let field = if m.label == "PC" {
-                None
-            } else {
-                Some(m.build(lattice, &lm)?)
-            };
-            for metric in [Metric::Trace, Metric::Det] {
-                let best: Vec<(Vector3, f64)> = grid
-                    .par_iter()
-                    .map(|t| match &field {
-                        None => best_axis(&pc_near, *t, metric, &coarse, rounds),
-                        Some(f) => best_axis(&f.at(QueryAt::Nearest), *t, metric, &coarse, rounds),
+        for map in &cfg.layout_maps {
+            for metric in super::views::VIZ_METRICS.map(|m| m.name()) {
+                let idx: Vec<usize> = (0..layouts.len())
+                    .filter(|&i| &layouts[i] == layout && &maps[i] == map && metrics[i] == metric)
+                    .collect();
+                let lo = idx.iter().map(|&i| value[i]).fold(f64::INFINITY, f64::min);
+                let hi = idx
+                    .iter()
+                    .map(|&i| value[i])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let arrows = idx
+                    .iter()
+                    .map(|&i| Arrow {
+                        x: x[i],
+                        y: y[i],
+                        dx: 0.7 * ax[i],
+                        dy: 0.7 * ay[i],
+                        value: if hi > lo {
+                            (value[i] - lo) / (hi - lo)
+                        } else {
+                            1.0
+                        },
+                        elevation_deg: elev[i],
                     })
                     .collect();
-                let mname = metric.name();
-                quiver_plot(
-                    &ctx.layout
-                        .figure(&format!("sim_viz_{layout}_{mname}_{}", m.label)),
-                    &format!(
-                        "{}: optimal views ({mname}), layout {layout} (top view; brighter = larger)",
-                        m.label
+                let q = Quiver {
+                    title: format!(
+                        "{map}: optimal views ({metric}), layout {layout}, positions at z = 0"
                     ),
-                    &top,
-                    &arrows(&grid, &best),
-                    [-5.5, 5.5, -5.5, 5.5],
-                )?;
+                    landmarks: top.clone(),
+                    arrows,
+                    area: [-5.5, 5.5, -5.5, 5.5],
+                    colour_bar: ColourBar {
+                        label: format!("{metric} at the view"),
+                        lo,
+                        hi,
+                    },
+                };
+                let stem = figure_names::stem(FigureKind::Viz, &[layout, metric, map])?;
+                quiver(&ctx.layout.figure(&stem), &q)?;
             }
         }
     }

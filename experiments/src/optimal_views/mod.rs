@@ -8,9 +8,11 @@
 
 pub mod claims;
 mod config;
+mod failure_case;
 mod figures;
 mod run;
 pub mod search;
+pub mod views;
 
 pub use config::Config;
 pub use run::{Row, Setup};
@@ -37,6 +39,11 @@ pub struct SummaryRow {
     pub p75_deg: f64,
     /// Positions.
     pub n: u64,
+    /// Percentage of positions whose optimal view is more than 45 deg from horizontal (the paper's failure
+    /// case (f): views vertical to the xy plane).
+    pub steep_pct: f64,
+    /// The same for the point cloud's optimal views.
+    pub pc_steep_pct: f64,
 }
 
 impl Experiment for OptimalViews {
@@ -65,10 +72,13 @@ impl Experiment for OptimalViews {
         run::run(map, ctx.config, ctx.setup()?)
     }
 
-    fn tables(rows: &[Row], _: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
+    fn tables(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
+        let elevation = run::grouped(rows, |r| r.elevation_deg);
+        let pc_elevation = run::grouped(rows, |r| r.pc_elevation_deg);
         let summary: Vec<SummaryRow> = run::groups(rows)
             .into_iter()
-            .map(|(map, metric, angles)| {
+            .zip(elevation.iter().zip(&pc_elevation))
+            .map(|((map, metric, angles), (e, pe))| {
                 let (med, p25, p75) = crate::median_iqr(&angles);
                 SummaryRow {
                     map: map.into(),
@@ -77,12 +87,15 @@ impl Experiment for OptimalViews {
                     p25_deg: p25,
                     p75_deg: p75,
                     n: angles.len() as u64,
+                    steep_pct: run::steep_pct(&e.2),
+                    pc_steep_pct: run::steep_pct(&pe.2),
                 }
             })
             .collect();
         Ok(vec![
             TableOut::of("raw", rows)?,
             TableOut::of("summary", &summary)?,
+            TableOut::of("views", &views::compute(ctx)?)?,
         ])
     }
 

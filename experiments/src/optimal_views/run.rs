@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Config;
 use super::search::{angle_deg, best_axis};
+use super::views::elevation_deg;
 use crate::harness::Result;
 
 /// The metrics of Fig. `sim_orient_boxplot`, in its order.
@@ -22,6 +23,10 @@ pub struct Row {
     pub position: u64,
     /// The angle (deg).
     pub angle_deg: f64,
+    /// Elevation of the field's optimal axis above the horizontal plane (deg).
+    pub elevation_deg: f64,
+    /// Elevation of the point cloud's optimal axis (deg).
+    pub pc_elevation_deg: f64,
 }
 
 /// The landmarks, lattice, positions, spiral axes and the point cloud's optimal axes.
@@ -67,20 +72,22 @@ pub fn run(map: &str, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
     let q = field.at(QueryAt::Nearest);
     let mut rows = Vec::new();
     for (k, metric) in METRICS.iter().enumerate() {
-        let angles: Vec<f64> = setup
+        let axes: Vec<(Vector3, Vector3)> = setup
             .positions
             .par_iter()
             .zip(&setup.pc_best)
             .map(|(t, best)| {
                 let axis = best_axis(&q, *t, *metric, &setup.coarse, config.refine_rounds).0;
-                angle_deg(&axis, &best[k])
+                (axis, best[k])
             })
             .collect();
-        rows.extend(angles.into_iter().enumerate().map(|(i, a)| Row {
+        rows.extend(axes.into_iter().enumerate().map(|(i, (a, pc))| Row {
             map: map.into(),
             metric: metric.name().into(),
             position: i as u64,
-            angle_deg: a,
+            angle_deg: angle_deg(&a, &pc),
+            elevation_deg: elevation_deg(&a),
+            pc_elevation_deg: elevation_deg(&pc),
         }));
     }
     Ok(rows)
@@ -88,12 +95,26 @@ pub fn run(map: &str, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
 
 /// The angles of each (map, metric), in the order they first appear.
 pub fn groups(rows: &[Row]) -> Vec<(&str, &str, Vec<f64>)> {
+    grouped(rows, |r| r.angle_deg)
+}
+
+/// `value` of the rows of each (map, metric), in the order they first appear.
+pub fn grouped(rows: &[Row], value: impl Fn(&Row) -> f64) -> Vec<(&str, &str, Vec<f64>)> {
     let mut out: Vec<(&str, &str, Vec<f64>)> = Vec::new();
     for r in rows {
         match out.iter_mut().find(|g| g.0 == r.map && g.1 == r.metric) {
-            Some(g) => g.2.push(r.angle_deg),
-            None => out.push((r.map.as_str(), r.metric.as_str(), vec![r.angle_deg])),
+            Some(g) => g.2.push(value(r)),
+            None => out.push((r.map.as_str(), r.metric.as_str(), vec![value(r)])),
         }
     }
     out
+}
+
+/// The percentage of `elevations` (deg) steeper than [`fif_report::quiver::STEEP_DEG`].
+pub fn steep_pct(elevations: &[f64]) -> f64 {
+    let steep = elevations
+        .iter()
+        .filter(|e| e.abs() > fif_report::quiver::STEEP_DEG)
+        .count();
+    100.0 * steep as f64 / elevations.len().max(1) as f64
 }

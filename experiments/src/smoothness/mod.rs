@@ -1,7 +1,7 @@
 //! Fig. `cont_motion_info`: the metric along a pure rotation (steps about the camera y axis from
 //! a horizontal camera) and along a straight diagonal translation for the point cloud and several
-//! fields (trilinear), each normalised to [0, 1]; and the numbers that quantify the smoothness
-//! claim ([`measure::smoothness`]).
+//! fields (trilinear), each normalised to [0, 1] (the authors' log normalisation and our linear
+//! one); and the numbers that quantify the smoothness claim ([`measure`]) under both.
 //!
 //! One case per map (its field is built once); a row per (map, trajectory, metric, pose).
 
@@ -36,6 +36,14 @@ pub struct SummaryRow {
     pub roughness: f64,
     /// Its largest single step.
     pub max_jump: f64,
+    /// Total variation under the authors' normalisation (log of the metric to [0, 1]).
+    pub log_total_variation: f64,
+    /// Roughness under the log normalisation.
+    pub log_roughness: f64,
+    /// Largest step under the log normalisation.
+    pub log_max_jump: f64,
+    /// Values <= 0 (no log: left out of the log normalisation).
+    pub nonpositive: u64,
 }
 
 impl Experiment for Smoothness {
@@ -68,6 +76,7 @@ impl Experiment for Smoothness {
             .into_iter()
             .map(|c| {
                 let (tv, rough, jump) = measure::smoothness(&c.values);
+                let (ltv, lrough, ljump) = measure::measures(&measure::log_normalised(&c.values));
                 SummaryRow {
                     map: c.map.into(),
                     trajectory: c.trajectory.into(),
@@ -75,6 +84,10 @@ impl Experiment for Smoothness {
                     total_variation: tv,
                     roughness: rough,
                     max_jump: jump,
+                    log_total_variation: ltv,
+                    log_roughness: lrough,
+                    log_max_jump: ljump,
+                    nonpositive: measure::nonpositive(&c.values) as u64,
                 }
             })
             .collect();

@@ -10,7 +10,10 @@ pub fn section(dir: &Path) -> Result<String, String> {
     s.push_str("## Visibility models (Figs. `sigmoid_vis`, `quad_approx_eg`, `sim_quad_vis`, `1st_order_poly`)\n\n");
     match load(dir, "visibility_models") {
         Some(t) => {
-            s.push_str("Figures: `figures/{sigmoid_vis, quad_approx_eg_valpha, quad_approx_eg_alpha, sim_quad_vis, 1st_order_poly, visibility_fits}.png`. Fit errors against the sigmoid (k_s = 15, alpha = 45 deg) along theta:\n\n");
+            s.push_str(&format!(
+                "Figures: {}. Fit errors against the sigmoid (k_s = 15, alpha = 45 deg) along theta:\n\n",
+                crate::figure_names::listing("visibility_models")
+            ));
             s.push_str(&t.to_markdown(4));
             s.push('\n');
             s.push_str(&run_line(dir, "visibility_models"));

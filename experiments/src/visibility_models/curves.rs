@@ -5,6 +5,7 @@ use fif_core::visibility::{QuadraticVisibility, sigmoid_visibility};
 use fif_report::{Series, line_chart};
 
 use super::Config;
+use crate::figure_names::{self, FigureKind};
 use crate::harness::Result;
 use crate::layout::Layout;
 
@@ -34,9 +35,9 @@ fn quad(thetas: &[f64], alpha: f64, va: f64) -> Result<Vec<(f64, f64)>> {
         .collect())
 }
 
-fn chart(layout: &Layout, stem: &str, title: &str, series: &[Series]) -> Result<()> {
+fn chart(layout: &Layout, kind: FigureKind, title: &str, series: &[Series]) -> Result<()> {
     line_chart(
-        &layout.figure(stem),
+        &layout.figure(&figure_names::stem(kind, &[])?),
         title,
         "theta (deg)",
         "visibility",
@@ -63,7 +64,7 @@ pub fn draw(config: &Config, layout: &Layout) -> Result<()> {
     s.push(binary_series("binary (alpha = 45 deg)", &thetas, 45.0));
     chart(
         layout,
-        "sigmoid_vis",
+        FigureKind::SigmoidVis,
         "Sigmoid visibility (eq. sigmoid_vis_func), alpha = 45 deg",
         &s,
     )?;
@@ -77,7 +78,7 @@ pub fn draw(config: &Config, layout: &Layout) -> Result<()> {
     }
     left.push(binary_series("binary", &thetas, 45.0));
     let title = "Quadratic visibility, alpha = 45 deg, varying v_alpha";
-    chart(layout, "quad_approx_eg_valpha", title, &left)?;
+    chart(layout, FigureKind::QuadApproxValpha, title, &left)?;
     let mut right = Vec::new();
     for &a in &config.alpha_deg {
         right.push(Series {
@@ -86,7 +87,7 @@ pub fn draw(config: &Config, layout: &Layout) -> Result<()> {
         });
     }
     let title = "Quadratic visibility, v_alpha = 0.5, varying alpha";
-    chart(layout, "quad_approx_eg_alpha", title, &right)?;
+    chart(layout, FigureKind::QuadApproxAlpha, title, &right)?;
     // sim_quad_vis: the two used in the simulation, 90 deg FoV.
     let sim = vec![
         Series {
@@ -100,7 +101,7 @@ pub fn draw(config: &Config, layout: &Layout) -> Result<()> {
         binary_series("binary", &thetas, 45.0),
     ];
     let title = "Quadratic visibility in the simulation (90 deg FoV)";
-    chart(layout, "sim_quad_vis", title, &sim)?;
+    chart(layout, FigureKind::SimQuadVis, title, &sim)?;
     // 1st_order_poly: v = 0.5 cos + 0.5 against binary visibilities of several FoVs.
     let mut lin = vec![Series {
         name: "0.5 cos(theta) + 0.5".into(),
@@ -118,7 +119,7 @@ pub fn draw(config: &Config, layout: &Layout) -> Result<()> {
     }
     chart(
         layout,
-        "1st_order_poly",
+        FigureKind::FirstOrderPoly,
         "First-order polynomial visibility (p = 1)",
         &lin,
     )

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::VisibilityModels;
 use super::curves::thetas;
+use crate::figure_names::{self, FigureKind};
 use crate::harness::{Ctx, Result};
 
 /// A fitted model.
@@ -95,7 +96,8 @@ pub fn draw(ctx: &Ctx<'_, VisibilityModels>) -> Result<()> {
         series.push(evaluate(fit, &thetas)?.1);
     }
     line_chart(
-        &ctx.layout.figure("visibility_fits"),
+        &ctx.layout
+            .figure(&figure_names::stem(FigureKind::VisibilityFits, &[])?),
         "GP and polynomial fits of the sigmoid (k_s = 15, alpha = 45 deg)",
         "theta (deg)",
         "visibility",
