@@ -146,7 +146,13 @@ pub fn draw(rows: &[Row], ctx: &Ctx<'_, Scaling>) -> Result<()> {
             ("trajectory poses".into(), true),
         ],
     };
-    loglog_figure(&ctx.layout.figure("scaling_query"), &query)?;
+    loglog_figure(
+        &ctx.layout.figure(&crate::figure_names::stem(
+            crate::figure_names::FigureKind::ScalingQuery,
+            &[],
+        )?),
+        &query,
+    )?;
     let build = LogLogFigure {
         title: format!("Build time ({threads} build threads) and memory vs size"),
         panels: vec![
@@ -158,6 +164,12 @@ pub fn draw(rows: &[Row], ctx: &Ctx<'_, Scaling>) -> Result<()> {
         cols: 2,
         styles: vec![],
     };
-    loglog_figure(&ctx.layout.figure("scaling_build"), &build)?;
+    loglog_figure(
+        &ctx.layout.figure(&crate::figure_names::stem(
+            crate::figure_names::FigureKind::ScalingBuild,
+            &[],
+        )?),
+        &build,
+    )?;
     Ok(())
 }
