@@ -253,3 +253,60 @@ fn a_block_field_file_round_trips_and_every_bit_flip_is_refused() {
     assert_eq!(BlockField::<f32>::load(&p).unwrap().to_bytes(), bytes);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn keys_around_bounds_and_the_dense_extent_describe_the_allocated_blocks() {
+    let range = DistanceRange { min: 0.1, max: 3.0 };
+    let model: VisibilityModel = GpVisibility::shipped(30).unwrap().into();
+    let mut f: BlockField =
+        BlockField::new(model, FactorKind::Trace, [0.5; 3], 1.0, 4, 1.0).unwrap();
+    let centre = Vector3::new(2.0, 2.0, 2.0);
+    let keys = f.keys_around(&centre, 1.0);
+    assert_eq!(f.allocate_around(&centre, 1.0, &range).unwrap(), keys.len());
+    let mut sorted = keys.clone();
+    sorted.sort_unstable();
+    assert_eq!(sorted, f.block_keys());
+    // Points 0.5, 1.5, 2.5, 3.5 per axis: the ball of radius 1 around 2 stays in block 0.
+    assert_eq!(f.block_keys(), vec![[0, 0, 0]]);
+    let (lo, hi) = f.block_bounds([0, 0, 0]);
+    assert_eq!(
+        (lo, hi),
+        (Vector3::new(0.5, 0.5, 0.5), Vector3::new(3.5, 3.5, 3.5))
+    );
+    assert_eq!(f.dense_extent_bytes(), f.factor_bytes());
+    // Two blocks on a diagonal: the dense box over their extent has 8 blocks' points.
+    f.allocate(&[[1, 1, 1]], &range).unwrap();
+    assert_eq!(f.dense_extent_bytes(), 4 * f.factor_bytes());
+    assert_eq!(f.block_bounds([1, 1, 1]).0, Vector3::new(4.5, 4.5, 4.5));
+}
+
+#[test]
+fn the_relative_difference_of_block_fields_sees_a_changed_landmark_and_refuses_other_blocks() {
+    let lm = landmarks(80, 5);
+    let range = DistanceRange { min: 0.1, max: 3.0 };
+    let model: VisibilityModel = GpVisibility::shipped(30).unwrap().into();
+    let make = |pts: &[Point3]| {
+        let mut f: BlockField = BlockField::new(
+            model.clone(),
+            FactorKind::Information,
+            [0.0; 3],
+            0.5,
+            4,
+            1.0,
+        )
+        .unwrap();
+        f.add_landmarks(pts, &range).unwrap();
+        f.allocate_box([-1.0; 3], [1.0; 3], &range).unwrap();
+        f
+    };
+    let a = make(&lm);
+    assert_eq!(a.max_relative_difference(&a.clone()).unwrap(), 0.0);
+    let mut moved = lm.clone();
+    moved[0] = Point3::new(0.2, 0.1, 0.4);
+    let b = make(&moved);
+    let d = a.max_relative_difference(&b).unwrap();
+    assert!(d > 1e-6, "a moved landmark must show: {d}");
+    let mut c = make(&lm);
+    c.allocate(&[[5, 5, 5]], &range).unwrap();
+    assert!(a.max_relative_difference(&c).is_err());
+}

@@ -227,6 +227,13 @@ impl<S: FactorScalar> BlockField<S> {
                 why: "must be finite and >= 0".into(),
             });
         }
+        let keys = self.keys_around(position, radius);
+        self.allocate(&keys, selector)
+    }
+
+    /// The keys of every block with a point within `radius` of `position` (allocated or not):
+    /// what [`BlockField::allocate_around`] allocates. `position` and `radius` must be finite.
+    pub fn keys_around(&self, position: &Vector3, radius: f64) -> Vec<BlockKey> {
         let span = self.res * self.block as f64;
         let lo = std::array::from_fn(|a| {
             ((position[a] - radius - self.origin[a]) / span).floor() as i64
@@ -234,10 +241,34 @@ impl<S: FactorScalar> BlockField<S> {
         let hi = std::array::from_fn(|a| {
             ((position[a] + radius - self.origin[a]) / span).floor() as i64
         });
-        let keys: Vec<BlockKey> = keys_in(lo, hi)
+        keys_in(lo, hi)
             .filter(|k| self.distance_to_block(*k, position) <= radius)
-            .collect();
-        self.allocate(&keys, selector)
+            .collect()
+    }
+
+    /// The positions of block `key`'s first and last lattice points (its points' box).
+    pub fn block_bounds(&self, key: BlockKey) -> (Vector3, Vector3) {
+        let (lo, hi) = self.block_range(key);
+        (self.point(lo), self.point(hi))
+    }
+
+    /// Bytes a dense box field would need over the bounding box of the allocated blocks' points
+    /// (0 when none is allocated): what the same extent costs without blocks.
+    pub fn dense_extent_bytes(&self) -> usize {
+        let keys = self.block_keys();
+        let Some(first) = keys.first() else {
+            return 0;
+        };
+        let (mut lo, mut hi) = self.block_range(*first);
+        for k in &keys {
+            let (a, b) = self.block_range(*k);
+            for i in 0..3 {
+                lo[i] = lo[i].min(a[i]);
+                hi[i] = hi[i].max(b[i]);
+            }
+        }
+        let points: usize = (0..3).map(|i| (hi[i] - lo[i] + 1) as usize).product();
+        points * self.stride() * S::BYTES
     }
 
     /// Allocates every block with a point in the box `[min, max]`; returns how many were new.

@@ -2,6 +2,7 @@
 //! contiguous buffer (Sec. V-A, eqs. `general_info_pif`, `general_trace_pif`).
 
 mod block;
+mod block_compare;
 mod block_io;
 mod build;
 mod lattice;
