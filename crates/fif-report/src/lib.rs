@@ -9,7 +9,9 @@
 //!   each written as PNG and SVG with a bundled font (no system fonts needed).
 //! - [`provenance`]: the `run.json` beside every result: config, seed, git revision, machine.
 
+pub mod block_view;
 pub mod figure;
+pub mod panels;
 pub mod provenance;
 pub mod table;
 pub mod top_view;
