@@ -59,13 +59,17 @@ smoothness *ARGS:
 visibility-models *ARGS:
     cargo run --release -p fif-experiments --bin visibility_models -- --config experiments/config/visibility_models.toml {{ARGS}}
 
+# Sec. VI-C: the block field grown along a replayed exploration (figures incremental_*).
+incremental *ARGS:
+    cargo run --release -p fif-experiments --bin incremental_replay -- --config experiments/config/incremental.toml {{ARGS}}
+
 # Regenerate results/README.md from the summaries.
 results-page:
     cargo run --release -p fif-experiments --bin results_page
 
 # Every simulation experiment, then the results page. `--quick` gives the CI-sized run, written under
 # out/quick/ (the committed results/ and figures/ are not touched; the page here reads results/).
-sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (optimal-views ARGS) (smoothness ARGS) (visibility-models ARGS) results-page
+sim-experiments *ARGS: (accuracy ARGS) (timing ARGS) (optimal-views ARGS) (smoothness ARGS) (visibility-models ARGS) (incremental ARGS) results-page
 
 # Fit the GP hyperparameters for every shipped N_s and overwrite crates/fif-core/data/gp/ (the command that made them).
 fit-gp:

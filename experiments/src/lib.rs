@@ -12,6 +12,7 @@
 
 pub mod accuracy;
 pub mod harness;
+pub mod incremental;
 pub mod layout;
 pub mod optimal_views;
 pub mod page;

@@ -44,12 +44,13 @@ fn config(name: &str) -> String {
 fn quick_experiments_write_results_figures_and_the_page() {
     let root = TempDir::new("quick");
     let (res, fig) = (root.0.join("results"), root.0.join("figures"));
-    let bins: [(&str, &str); 5] = [
+    let bins: [(&str, &str); 6] = [
         (env!("CARGO_BIN_EXE_accuracy"), "accuracy"),
         (env!("CARGO_BIN_EXE_timing"), "timing"),
         (env!("CARGO_BIN_EXE_optimal_views"), "optimal_views"),
         (env!("CARGO_BIN_EXE_smoothness"), "smoothness"),
         (env!("CARGO_BIN_EXE_visibility_models"), "visibility_models"),
+        (env!("CARGO_BIN_EXE_incremental_replay"), "incremental"),
     ];
     for (bin, name) in bins {
         let out: PathBuf = res.join(name);
@@ -73,6 +74,9 @@ fn quick_experiments_write_results_figures_and_the_page() {
         "cont_motion_info_rotation_det.png",
         "sigmoid_vis.png",
         "visibility_fits.svg",
+        "incremental_top_paper-like.png",
+        "incremental_dense.gif",
+        "incremental_cost.png",
     ] {
         exists(&fig.join(f));
     }
@@ -86,6 +90,7 @@ fn quick_experiments_write_results_figures_and_the_page() {
         "tb:sim_complexity",
         "sim_orient_boxplot",
         "cont_motion_info",
+        "subsec:inc_update",
         "reproduced",
     ] {
         assert!(page.contains(section), "page lacks {section}");

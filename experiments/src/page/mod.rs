@@ -14,13 +14,14 @@ pub type Section = fn(&Path) -> Result<String, String>;
 
 /// The page's sections, in order: one per experiment module (its `claims`), the GP fit and the
 /// planning experiments.
-pub const SECTIONS: [Section; 7] = [
+pub const SECTIONS: [Section; 8] = [
     crate::accuracy::claims::section,
     crate::timing::claims::section,
     crate::optimal_views::claims::section,
     crate::smoothness::claims::section,
     gp::section,
     crate::visibility_models::claims::section,
+    crate::incremental::claims::section,
     planning::section,
 ];
 

@@ -52,12 +52,19 @@ pub fn stages(quick: bool) -> Vec<Stage> {
         "optimal_views",
         "smoothness",
         "visibility_models",
+        "incremental",
     ] {
+        // `incremental`'s binary is `incremental_replay` (cargo owns `target/release/incremental/`).
+        let binary = if exp == "incremental" {
+            "incremental_replay"
+        } else {
+            exp
+        };
         // Harness experiments: with --quick they lay `<exp>.quick.toml` over the config and
         // write under out/quick/.
         s.push(Stage {
             name: exp,
-            binary: exp,
+            binary,
             args: q(config_arg(exp)),
             inputs: vec![PathBuf::from(format!(
                 "experiments/config/{exp}.quick.toml"
