@@ -29,6 +29,10 @@ pub enum FigureKind {
     ScalingQuery,
     /// Build time and memory against landmarks and lattice points (issue 15, ours).
     ScalingBuild,
+    /// Top views of the growing block field at moments of the replay (Sec. VI-C, ours).
+    IncrementalTop,
+    /// Update time and memory over the replay (Sec. VI-C, ours).
+    IncrementalCost,
 }
 
 /// One row: the experiment writing the figure, its file-stem pattern (each `{}` a part, in
@@ -60,7 +64,7 @@ const fn row(
 }
 
 /// Every figure of the simulation experiments.
-pub const SIM_FIGURES: [FigureName; 11] = [
+pub const SIM_FIGURES: [FigureName; 13] = [
     row(
         FigureKind::OrientBoxplot,
         "optimal_views",
@@ -117,6 +121,18 @@ pub const SIM_FIGURES: [FigureName; 11] = [
     ),
     row(FigureKind::ScalingQuery, "scaling", "scaling_query", "-"),
     row(FigureKind::ScalingBuild, "scaling", "scaling_build", "-"),
+    row(
+        FigureKind::IncrementalTop,
+        "incremental",
+        "incremental_top_{}",
+        "subsec:inc_update",
+    ),
+    row(
+        FigureKind::IncrementalCost,
+        "incremental",
+        "incremental_cost",
+        "subsec:inc_update",
+    ),
 ];
 
 fn entry(kind: FigureKind) -> &'static FigureName {

@@ -14,6 +14,7 @@
 pub mod accuracy;
 pub mod figure_names;
 pub mod harness;
+pub mod incremental;
 pub mod interval;
 pub mod layout;
 #[cfg(feature = "colmap")]

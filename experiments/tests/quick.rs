@@ -46,13 +46,14 @@ fn config(name: &str) -> String {
 fn quick_experiments_write_results_figures_and_the_page() {
     let root = TempDir::new("quick");
     let (res, fig) = (root.0.join("results"), root.0.join("figures"));
-    let bins: [(&str, &str); 6] = [
+    let bins: [(&str, &str); 7] = [
         (env!("CARGO_BIN_EXE_accuracy"), "accuracy"),
         (env!("CARGO_BIN_EXE_timing"), "timing"),
         (env!("CARGO_BIN_EXE_scaling"), "scaling"),
         (env!("CARGO_BIN_EXE_optimal_views"), "optimal_views"),
         (env!("CARGO_BIN_EXE_smoothness"), "smoothness"),
         (env!("CARGO_BIN_EXE_visibility_models"), "visibility_models"),
+        (env!("CARGO_BIN_EXE_incremental_replay"), "incremental"),
     ];
     for (bin, name) in bins {
         let out: PathBuf = res.join(name);
@@ -82,7 +83,10 @@ fn quick_experiments_write_results_figures_and_the_page() {
             SIM_FIGURES.iter().any(|f| matches(f.pattern, stem)),
             "{stem}.png is not in the figure table"
         );
-        exists(&fig.join(format!("{stem}.svg")));
+        // The incremental replay's frames and panels are PNG only (its GIF is the animation).
+        if !stem.starts_with("incremental_") {
+            exists(&fig.join(format!("{stem}.svg")));
+        }
     }
     for f in SIM_FIGURES {
         assert!(
@@ -105,6 +109,7 @@ fn quick_experiments_write_results_figures_and_the_page() {
         "cont_motion_info",
         "How the cost grows",
         "Cost grows with N_s",
+        "subsec:inc_update",
         "reproduced",
         "Highlights of Section VI-A",
         "failure case (f)",

@@ -16,12 +16,14 @@
 #[cfg(test)]
 mod audit;
 pub mod axis;
+pub mod block_view;
 pub mod boxplot;
 pub mod figure;
 pub mod legend;
 pub mod line;
 pub mod loglog;
 pub mod palette;
+pub mod panels;
 pub mod provenance;
 pub mod quiver;
 pub mod table;

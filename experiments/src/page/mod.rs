@@ -24,6 +24,7 @@ pub const SECTIONS: &[Section] = &[
     crate::smoothness::claims::section,
     gp::section,
     crate::visibility_models::claims::section,
+    crate::incremental::claims::section,
     planning::section,
 ];
 
