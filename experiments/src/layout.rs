@@ -139,6 +139,11 @@ impl Layout {
         self.warehouse(condition).join(format!("{name}.csv"))
     }
 
+    /// The files a planning run's result depends on (its landmark set): its resume inputs.
+    pub fn run_inputs(&self, key: &RunKey) -> Vec<PathBuf> {
+        vec![self.landmark_set(&key.condition, &key.landmarks)]
+    }
+
     /// Where `map_warehouse` names the cached COLMAP model of `condition`.
     pub fn model_pointer(&self, condition: &str) -> PathBuf {
         self.warehouse(condition).join("model.json")

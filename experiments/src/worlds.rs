@@ -134,3 +134,52 @@ impl Worlds {
         Ok(Arc::new(WorldMaps { world, maps }))
     }
 }
+
+/// The settings of `condition` in a config's `[condition.<name>]` tables.
+pub fn settings_of<'a, T>(table: &'a BTreeMap<String, T>, condition: &str) -> Result<&'a T> {
+    table
+        .get(condition)
+        .ok_or_else(|| HarnessError::Experiment(format!("no [condition.{condition}]")))
+}
+
+/// `build` over the field region `[min, max]` of a condition.
+pub fn build_in(build: &MapBuildSpec, min: [f64; 3], max: [f64; 3]) -> MapBuildSpec {
+    MapBuildSpec {
+        region_min: min,
+        region_max: max,
+        ..build.clone()
+    }
+}
+
+/// The runs of a planning experiment, in the fixed case order condition, configuration,
+/// landmark set, map, seed: `configs(condition)` names the configurations of a condition,
+/// `seeds` the repetitions (`[None]` for a deterministic planner).
+pub fn run_keys(
+    experiment: &str,
+    source: &WorldSource,
+    maps: &[String],
+    configs: &dyn Fn(&str) -> Result<Vec<String>>,
+    seeds: &[Option<u64>],
+) -> Result<Vec<crate::layout::RunKey>> {
+    let maps = MapVariant::parse_all(maps).map_err(HarnessError::Experiment)?;
+    let mut keys = Vec::new();
+    for cond in &source.conditions {
+        for config in configs(cond)? {
+            for lm in &source.landmark_sets {
+                for map in &maps {
+                    for &seed in seeds {
+                        keys.push(crate::layout::RunKey {
+                            experiment: experiment.into(),
+                            condition: cond.clone(),
+                            config: config.clone(),
+                            landmarks: lm.clone(),
+                            map: *map,
+                            seed,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    Ok(keys)
+}

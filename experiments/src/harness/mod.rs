@@ -51,8 +51,14 @@ pub trait Experiment: Sized {
     /// when some case must run or the report needs it.
     type Setup: Send + Sync;
 
-    /// The cases of `config`, in a fixed order (shards and tables follow it).
-    fn cases(config: &Self::Config) -> Result<Vec<Self::Case>>;
+    /// The cases of `config`, in a fixed order (shards and tables follow it). An experiment
+    /// implements this or [`Experiment::cases_at`].
+    fn cases(_config: &Self::Config) -> Result<Vec<Self::Case>> {
+        Err(HarnessError::Experiment(format!(
+            "{}: implements neither cases nor cases_at",
+            Self::NAME
+        )))
+    }
     /// The cases of `config` under the output `layout`: for an experiment whose cases are the
     /// results of another (the localization of planned runs). Defaults to [`Experiment::cases`].
     fn cases_at(config: &Self::Config, _layout: &Layout) -> Result<Vec<Self::Case>> {
@@ -66,8 +72,13 @@ pub trait Experiment: Sized {
     }
     /// A short unique name of `case` (`--only` takes it; its marker file is named after it).
     fn case_id(case: &Self::Case) -> String;
-    /// The shared set-up.
-    fn setup(config: &Self::Config) -> Result<Self::Setup>;
+    /// The shared set-up. An experiment implements this or [`Experiment::setup_at`].
+    fn setup(_config: &Self::Config) -> Result<Self::Setup> {
+        Err(HarnessError::Experiment(format!(
+            "{}: implements neither setup nor setup_at",
+            Self::NAME
+        )))
+    }
     /// The shared set-up of a run under the output `layout` (for set-ups that read another
     /// experiment's results). Defaults to [`Experiment::setup`].
     fn setup_at(config: &Self::Config, _layout: &Layout) -> Result<Self::Setup> {

@@ -112,10 +112,6 @@ impl Experiment for PlanEval {
     type Row = Row;
     type Setup = Setup;
 
-    fn cases(_: &Config) -> Result<Vec<Case>> {
-        Err(err("plan_eval's cases are the planners' runs (cases_at)"))
-    }
-
     fn cases_at(config: &Config, layout: &Layout) -> Result<Vec<Case>> {
         let mut all = Vec::new();
         for p in &config.planners {
@@ -136,10 +132,6 @@ impl Experiment for PlanEval {
 
     fn case_id(case: &Case) -> String {
         format!("{}/{}", case.key.experiment, case.key.id())
-    }
-
-    fn setup(_: &Config) -> Result<Setup> {
-        Err(err("plan_eval needs the output layout (setup_at)"))
     }
 
     fn setup_at(config: &Config, layout: &Layout) -> Result<Setup> {

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::harness::{HarnessError, Result};
 use crate::planning::{MapBuildSpec, MapVariant};
-use crate::worlds::WorldSource;
+use crate::worlds::{WorldSource, build_in, settings_of};
 
 /// A start/goal configuration: body states as `[x, y, z, yaw_deg]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -111,9 +111,7 @@ impl Config {
 
     /// The condition's settings.
     pub fn settings(&self, condition: &str) -> Result<&ConditionSettings> {
-        self.condition
-            .get(condition)
-            .ok_or_else(|| HarnessError::Experiment(format!("no [condition.{condition}]")))
+        settings_of(&self.condition, condition)
     }
 
     /// The RRT* parameters of a run in `condition` with `seed`.
@@ -130,10 +128,6 @@ impl Config {
     /// The build spec of `condition` (its field region).
     pub fn build_for(&self, condition: &str) -> Result<MapBuildSpec> {
         let c = self.settings(condition)?;
-        Ok(MapBuildSpec {
-            region_min: c.region_min,
-            region_max: c.region_max,
-            ..self.build.clone()
-        })
+        Ok(build_in(&self.build, c.region_min, c.region_max))
     }
 }

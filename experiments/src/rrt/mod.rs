@@ -21,9 +21,9 @@ pub use run::{Row, Setup};
 
 use serde::{Deserialize, Serialize};
 
-use crate::harness::{Ctx, Experiment, HarnessError, Result, TableOut};
+use crate::harness::{Ctx, Experiment, Result, TableOut};
 use crate::layout::{Layout, RunKey};
-use crate::planning::MapVariant;
+use crate::worlds::run_keys;
 
 /// The RRT* experiment.
 pub struct Rrt;
@@ -67,41 +67,24 @@ impl Experiment for Rrt {
 
     fn cases(config: &Config) -> Result<Vec<RunKey>> {
         config.check()?;
-        let maps = MapVariant::parse_all(&config.maps).map_err(HarnessError::Experiment)?;
-        let mut cases = Vec::new();
-        for cond in &config.worlds.conditions {
-            for sg in &config.settings(cond)?.configurations {
-                for lm in &config.worlds.landmark_sets {
-                    for map in &maps {
-                        for &seed in &config.seeds {
-                            cases.push(RunKey {
-                                experiment: Self::NAME.into(),
-                                condition: cond.clone(),
-                                config: sg.name.clone(),
-                                landmarks: lm.clone(),
-                                map: *map,
-                                seed: Some(seed),
-                            });
-                        }
-                    }
-                }
-            }
-        }
-        Ok(cases)
+        let configs = |cond: &str| -> Result<Vec<String>> {
+            Ok(config
+                .settings(cond)?
+                .configurations
+                .iter()
+                .map(|c| c.name.clone())
+                .collect())
+        };
+        let seeds: Vec<Option<u64>> = config.seeds.iter().copied().map(Some).collect();
+        run_keys(Self::NAME, &config.worlds, &config.maps, &configs, &seeds)
     }
 
     fn case_inputs(key: &RunKey, layout: &Layout) -> Vec<std::path::PathBuf> {
-        vec![layout.landmark_set(&key.condition, &key.landmarks)]
+        layout.run_inputs(key)
     }
 
     fn case_id(key: &RunKey) -> String {
         key.id()
-    }
-
-    fn setup(_: &Config) -> Result<Setup> {
-        Err(HarnessError::Experiment(
-            "rrt needs the output layout (setup_at)".into(),
-        ))
     }
 
     fn setup_at(config: &Config, layout: &Layout) -> Result<Setup> {

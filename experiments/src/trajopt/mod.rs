@@ -21,9 +21,9 @@ pub use run::{Row, Setup};
 
 use serde::{Deserialize, Serialize};
 
-use crate::harness::{Ctx, Experiment, HarnessError, Result, TableOut};
+use crate::harness::{Ctx, Experiment, Result, TableOut};
 use crate::layout::{Layout, RunKey};
-use crate::planning::MapVariant;
+use crate::worlds::run_keys;
 
 /// The trajectory-optimisation experiment.
 pub struct TrajOpt;
@@ -62,39 +62,21 @@ impl Experiment for TrajOpt {
 
     fn cases(config: &Config) -> Result<Vec<RunKey>> {
         config.check()?;
-        let maps = MapVariant::parse_all(&config.maps).map_err(HarnessError::Experiment)?;
-        let mut cases = Vec::new();
-        for cond in &config.worlds.conditions {
-            for sg in run::configurations(config, cond)? {
-                for lm in &config.worlds.landmark_sets {
-                    for map in &maps {
-                        cases.push(RunKey {
-                            experiment: Self::NAME.into(),
-                            condition: cond.clone(),
-                            config: sg.name.clone(),
-                            landmarks: lm.clone(),
-                            map: *map,
-                            seed: None,
-                        });
-                    }
-                }
-            }
-        }
-        Ok(cases)
+        let configs = |cond: &str| -> Result<Vec<String>> {
+            Ok(run::configurations(config, cond)?
+                .into_iter()
+                .map(|c| c.name)
+                .collect())
+        };
+        run_keys(Self::NAME, &config.worlds, &config.maps, &configs, &[None])
     }
 
     fn case_inputs(key: &RunKey, layout: &Layout) -> Vec<std::path::PathBuf> {
-        vec![layout.landmark_set(&key.condition, &key.landmarks)]
+        layout.run_inputs(key)
     }
 
     fn case_id(key: &RunKey) -> String {
         key.id()
-    }
-
-    fn setup(_: &Config) -> Result<Setup> {
-        Err(HarnessError::Experiment(
-            "trajopt needs the output layout (setup_at)".into(),
-        ))
     }
 
     fn setup_at(config: &Config, layout: &Layout) -> Result<Setup> {
