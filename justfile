@@ -107,6 +107,14 @@ calibrate: setup
     cp out/calibration/results/planning/rrt/summary.csv results/calibration/rrt_summary.csv
     cp out/calibration/results/planning/rrt/run.json results/calibration/rrt.run.json
 
+# Issue 16 item 6: our RRT* against OMPL's RRT* (pip `ompl`, requirements-dev.txt) on the No Info
+# problem of the paper-like warehouse, same state space, validity, range and budget, 5 seeds each.
+# Writes results/ompl_comparison/ (then `just results-page`). PYTHON: an interpreter with ompl and numpy.
+ompl-compare PYTHON="python3" *ARGS:
+    cargo build --release -p fif-experiments --bin rrt
+    cargo build --release -p fif-scene --example boxes
+    {{PYTHON}} tools/ompl_compare.py {{ARGS}}
+
 # The whole pipeline, resumable (stages already up to date are skipped, and inside a stage every finished
 # case; `--force` reruns, `--only a,b` picks, `--shard i/n` runs one share of every harness stage).
 reproduce *ARGS: setup

@@ -3,6 +3,7 @@
 //! stated rule to say whether a claim is reproduced. Missing experiments are listed as not run.
 
 mod gp;
+mod ompl;
 mod planning;
 
 use std::path::Path;
@@ -12,9 +13,9 @@ use fif_report::Table;
 /// A section of the page: made from the results folder.
 pub type Section = fn(&Path) -> Result<String, String>;
 
-/// The page's sections, in order: one per experiment module (its `claims`), the GP fit and the
-/// planning experiments.
-pub const SECTIONS: [Section; 7] = [
+/// The page's sections, in order: one per experiment module (its `claims`), the GP fit, the
+/// planning experiments and the OMPL cross-check of our RRT*.
+pub const SECTIONS: [Section; 8] = [
     crate::accuracy::claims::section,
     crate::timing::claims::section,
     crate::optimal_views::claims::section,
@@ -22,6 +23,7 @@ pub const SECTIONS: [Section; 7] = [
     gp::section,
     crate::visibility_models::claims::section,
     planning::section,
+    ompl::section,
 ];
 
 /// The summary table of `exp` under `dir`, if it was run.

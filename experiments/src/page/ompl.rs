@@ -1,0 +1,83 @@
+//! The OMPL cross-check of the results page (issue 16, item 6): our RRT* against OMPL's on the
+//! No Info problem of the paper-like warehouse, same state space, validity, range and wall-time
+//! budget (`tools/ompl_compare.py`, `just ompl-compare`). Reads
+//! `ompl_comparison/comparison.csv` (one row per setting, budget and planner, with the ratio of
+//! mean costs ours / OMPL, its bootstrap 95 % interval over seeds and the rule's verdict); the
+//! per-run rows are in `summary.csv` beside it, the machine and load in `summary.md`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use fif_report::Table;
+
+const DIR: &str = "ompl_comparison";
+
+fn num(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        "-".into()
+    }
+}
+
+/// The section ("not run" without `comparison.csv`).
+pub fn section(dir: &Path) -> Result<String, String> {
+    let mut s = String::from(
+        "## Cross-check: our RRT* against OMPL's (No Info, paper-like warehouse; issue 16)\n\n",
+    );
+    let Ok(t) = Table::read_csv(&dir.join(DIR).join("comparison.csv")) else {
+        s.push_str("Not run (`just ompl-compare`).\n\n");
+        return Ok(s);
+    };
+    let col = |name: &str| t.str_column(name).map_err(|e| e.to_string());
+    let f = |name: &str| t.f64_column(name).map_err(|e| e.to_string());
+    let (setting, planner, verdict) = (col("setting")?, col("planner")?, col("verdict")?);
+    let (budget, found, runs) = (f("budget_s")?, f("found")?, f("runs")?);
+    let (median, mean, samples) = (f("median_cost")?, f("mean_cost")?, f("median_samples")?);
+    let (ratio, lo, hi) = (f("ratio")?, f("ratio_lo")?, f("ratio_hi")?);
+    s.push_str(
+        "The geometry-only problem planned by both with the same state space (R^3 x SO(2), cost \
+         |dp| + 0.5 |dyaw|), validity (the 0.2 m ESDF above the 2 m radius), edge resolution, \
+         range and wall-time budget; OMPL's checker is a Python callback, so it draws fewer \
+         samples in the same time. Rule (fixed before the run): our mean cost at most 10 % above \
+         OMPL's, by the 95 % bootstrap interval of the ratio over seeds; `ours[k_rrt=0.0]` \
+         (no k-nearest cap on the rewiring set) is a diagnostic, not the configured planner. \
+         Machine, load, findings and the planners' remaining differences: \
+         `results/ompl_comparison/summary.md`.\n\n\
+         | setting | budget (s) | planner | found | median cost | mean cost | median samples | ours / OMPL (95 % CI) | verdict |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    for i in 0..setting.len() {
+        // OMPL's rows carry no ratio; ours and its diagnostic variants do.
+        let ours = planner[i] != "ompl";
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} |",
+            setting[i],
+            budget[i],
+            planner[i],
+            found[i],
+            runs[i],
+            num(median[i], 2),
+            num(mean[i], 2),
+            num(samples[i], 0),
+            if ours {
+                format!(
+                    "{} [{}, {}]",
+                    num(ratio[i], 3),
+                    num(lo[i], 3),
+                    num(hi[i], 3)
+                )
+            } else {
+                String::new()
+            },
+            match planner[i].as_str() {
+                "ours" => verdict[i].clone(),
+                "ompl" => String::new(),
+                _ => format!("diagnostic ({})", verdict[i]),
+            },
+        );
+    }
+    s.push('\n');
+    Ok(s)
+}
