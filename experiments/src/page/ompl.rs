@@ -81,3 +81,31 @@ pub fn section(dir: &Path) -> Result<String, String> {
     s.push('\n');
     Ok(s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testdir::TestDir;
+
+    #[test]
+    fn the_section_says_not_run_without_data_and_prints_the_rows_with_it() {
+        let dir = TestDir::new("page-ompl");
+        assert!(section(dir.path()).unwrap().contains("Not run"));
+        std::fs::create_dir_all(dir.path().join(DIR)).unwrap();
+        std::fs::write(
+            dir.path().join(DIR).join("comparison.csv"),
+            "setting,budget_s,planner,runs,found,median_cost,mean_cost,median_samples,median_vertices,ratio,ratio_lo,ratio_hi,verdict\n\
+             top,5,ours,5,5,48.7,49.1,206565,94421,1.069,1.059,1.080,within 10 %\n\
+             top,5,ours[k_rrt=0.0],5,5,46.1,46.1,133656,60915,1.004,1.001,1.006,within 10 %\n\
+             top,5,ompl,5,4,45.9,45.9,26957,12894,,,,\n",
+        )
+        .unwrap();
+        let s = section(dir.path()).unwrap();
+        assert!(s.contains("| top | 5 | ours | 5/5 | 48.70 | 49.10 | 206565 | 1.069 [1.059, 1.080] | within 10 % |"), "{s}");
+        assert!(s.contains("| diagnostic (within 10 %) |"), "{s}");
+        assert!(
+            s.contains("| top | 5 | ompl | 4/5 | 45.90 | 45.90 | 26957 |  |  |"),
+            "{s}"
+        );
+    }
+}
