@@ -4,6 +4,7 @@
 
 mod gp;
 pub mod highlights;
+mod ompl;
 mod planning;
 
 use std::path::Path;
@@ -14,7 +15,7 @@ use fif_report::Table;
 pub type Section = fn(&Path) -> Result<String, String>;
 
 /// The page's sections, in order: the simulation highlights, one per experiment module (its
-/// `claims`), the GP fit and the planning experiments.
+/// `claims`), the GP fit, the planning experiments and the OMPL cross-check of our RRT*.
 pub const SECTIONS: &[Section] = &[
     highlights::section,
     crate::accuracy::claims::section,
@@ -26,6 +27,7 @@ pub const SECTIONS: &[Section] = &[
     crate::visibility_models::claims::section,
     crate::incremental::claims::section,
     planning::section,
+    ompl::section,
 ];
 
 /// The summary table of `exp` under `dir`, if it was run.
