@@ -141,13 +141,17 @@ fn warehouse(dir: &Path, s: &mut String) {
     s.push_str("|---|---|---|---|---|---|---|\n");
     for i in 0..c.len().min(set.len()).min(n.len()) {
         let paper = warehouse_landmarks(&set[i]).map_or("-".into(), |p| format!("{p:.0}"));
+        // The share is of the first exported set; the model's `all` row is not a set.
+        let share = match set[i].as_str() {
+            "all" => "-".to_string(),
+            _ => format!("{:.0} %", 100.0 * share.get(i).copied().unwrap_or(f64::NAN)),
+        };
         let _ = writeln!(
             s,
-            "| {} | {} | {:.0} | {paper} | {:.0} % | {:.0} | {:.0} |",
+            "| {} | {} | {:.0} | {paper} | {share} | {:.0} | {:.0} |",
             c[i],
             set[i],
             n[i],
-            100.0 * share.get(i).copied().unwrap_or(f64::NAN),
             views.get(i).copied().unwrap_or(f64::NAN),
             colmap.get(i).copied().unwrap_or(f64::NAN),
         );
