@@ -126,13 +126,14 @@ impl Table {
             .collect())
     }
 
-    /// The text values of a column.
+    /// The text values of a column (numbers and booleans as they print: `3`, `true`).
     pub fn str_column(&self, name: &str) -> Result<Vec<String>> {
         let err = |why: String| ReportError::Table {
             path: format!("column {name}"),
             why,
         };
         let c = self.df.column(name).map_err(|e| err(e.to_string()))?;
+        let c = c.cast(&DataType::String).map_err(|e| err(e.to_string()))?;
         Ok(c.str()
             .map_err(|e| err(e.to_string()))?
             .iter()

@@ -46,8 +46,11 @@ fn load_runs(dir: &Path) -> Option<Vec<Run>> {
         strs(&t, "map"),
     );
     let (v, f) = (nums(&t, "views"), nums(&t, "failures"));
+    let n = [p.len(), c.len(), l.len(), m.len(), v.len(), f.len()]
+        .into_iter()
+        .fold(cond.len(), usize::min);
     Some(
-        (0..cond.len())
+        (0..n)
             .map(|i| Run {
                 planner: p[i].clone(),
                 condition: cond[i].clone(),
@@ -195,7 +198,8 @@ fn no_path(dir: &Path, cond: &str, lm: &str, config: &str, map: &str) -> (usize,
         strs(&t, "map"),
         strs(&t, "found"),
     );
-    let sel: Vec<usize> = (0..c.len())
+    let n = c.len().min(l.len()).min(g.len()).min(m.len()).min(f.len());
+    let sel: Vec<usize> = (0..n)
         .filter(|&i| {
             c[i] == cond
                 && (lm.is_empty() || l[i] == lm)
@@ -221,7 +225,7 @@ fn rrt_table(dir: &Path, cond: &str, runs: &[Run], s: &mut String) {
     let maps: Vec<&str> = MapVariant::PAPER
         .iter()
         .copied()
-        .filter(|m| rrt.iter().any(|r| r.map == *m))
+        .filter(|m| rrt.iter().any(|r| r.map == *m) || no_path(dir, cond, "", "", m).1 > 0)
         .collect();
     let _ = writeln!(s, "| landmarks | config | {} |", maps.join(" | "));
     let _ = writeln!(s, "|---|---|{}", "---|".repeat(maps.len()));
@@ -240,14 +244,17 @@ fn rrt_table(dir: &Path, cond: &str, runs: &[Run], s: &mut String) {
                 .filter(|r| &r.landmarks == lm && &r.config == cfg && r.map == *m)
                 .map(|r| r.count)
                 .collect();
-            let iv = rate(&c, RESAMPLES, SEED + (i * 16 + j) as u64);
+            let shown = match c.is_empty() {
+                true => "-".to_string(),
+                false => rate(&c, RESAMPLES, SEED + (i * 16 + j) as u64).show(0),
+            };
             let (x, n) = no_path(dir, cond, lm, cfg, m);
             let xs = if x > 0 {
                 format!(" X {x}/{n}")
             } else {
                 String::new()
             };
-            let _ = write!(s, " {}{xs} / {} |", iv.show(0), paper_rrt(lm, cfg, m));
+            let _ = write!(s, " {shown}{xs} / {} |", paper_rrt(lm, cfg, m));
         }
         s.push('\n');
     }
@@ -265,7 +272,10 @@ fn calibration(dir: &Path, s: &mut String) {
     let (cond, map, cfg) = (strs(&t, "condition"), strs(&t, "map"), strs(&t, "config"));
     let (views, rate) = (nums(&t, "views"), nums(&t, "failure_rate_pct"));
     let mut settings: Vec<(String, f64, f64)> = Vec::new();
-    for i in 0..cond.len().min(views.len()).min(rate.len()) {
+    let n = [map.len(), cfg.len(), views.len(), rate.len()]
+        .into_iter()
+        .fold(cond.len(), usize::min);
+    for i in 0..n {
         if cond[i] != "paper-like" || map[i] != "No Info" {
             continue;
         }
@@ -403,7 +413,7 @@ fn no_path_claim(dir: &Path, cond: &str, s: &mut String) {
 
 fn mean_of(t: &Table, cond: &str, map: &str, col: &str) -> Option<f64> {
     let (c, m, v) = (strs(t, "condition"), strs(t, "map"), nums(t, col));
-    let sel: Vec<f64> = (0..c.len().min(v.len()))
+    let sel: Vec<f64> = (0..c.len().min(m.len()).min(v.len()))
         .filter(|&i| c[i] == cond && m[i] == map && v[i].is_finite())
         .map(|i| v[i])
         .collect();
@@ -493,7 +503,7 @@ fn inert_runs(dir: &Path, cond: &str, s: &mut String) {
         let (c, m, inert) = (strs(&t, "condition"), strs(&t, "map"), strs(&t, "inert"));
         let mut parts = Vec::new();
         for map in MapVariant::PAPER.iter().filter(|m| is_info(m)) {
-            let sel: Vec<usize> = (0..c.len().min(inert.len()))
+            let sel: Vec<usize> = (0..c.len().min(m.len()).min(inert.len()))
                 .filter(|&i| c[i] == cond && m[i] == *map)
                 .collect();
             if sel.is_empty() {
@@ -509,5 +519,39 @@ fn inert_runs(dir: &Path, cond: &str, s: &mut String) {
                 parts.join(", ")
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_section_reads_boolean_and_numeric_columns_and_never_panics_on_short_tables() {
+        let dir = std::env::temp_dir().join(format!("fif-page-planning-{}", std::process::id()));
+        let rrt = dir.join("planning").join("rrt");
+        std::fs::create_dir_all(&rrt).unwrap();
+        std::fs::write(
+            rrt.join("summary.csv"),
+            "condition,config,landmarks,map,seed,found,inert,info_query_us\n\
+             paper-like,top,r2-a20,PC-det,0,false,false,900.0\n\
+             paper-like,top,r2-a20,GP-det,0,true,true,3.0\n",
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("planning").join("localization.csv"),
+            "planner,condition,config,landmarks,map,seed,views,failures\n\
+             rrt,paper-like,top,r2-a20,GP-det,0,10,2\n",
+        )
+        .unwrap();
+        let s = section(&dir).unwrap();
+        assert!(s.contains("X 1/1"), "{s}");
+        assert!(s.contains("PC-det 1/1"), "{s}");
+        assert!(s.contains("GP-det 1/1"), "inert count: {s}");
+        assert!(s.contains("300x"), "query speed ratio: {s}");
+        // A summary without the columns gives a section, not a panic.
+        std::fs::write(rrt.join("summary.csv"), "condition\npaper-like\n").unwrap();
+        assert!(section(&dir).is_ok());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
