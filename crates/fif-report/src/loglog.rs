@@ -52,25 +52,8 @@ pub struct LogLogFigure {
     pub styles: Vec<(String, bool)>,
 }
 
-/// Colour-blind-safe palette (Okabe-Ito, then greys).
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 0, 0),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 158, 115),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 114, 178),
-    RGBColor(204, 121, 167),
-    RGBColor(140, 140, 140),
-];
-
 /// The colour of the line-style keys of the legend (not a line's colour).
 const STYLE_KEY: RGBColor = RGBColor(110, 110, 110);
-
-/// The palette colour of index `i`.
-fn colour(i: usize) -> RGBColor {
-    PALETTE[i % PALETTE.len()]
-}
 
 const PANEL_SIZE: (u32, u32) = (520, 400);
 const LEGEND_WIDTH: u32 = 220;
@@ -172,7 +155,7 @@ fn draw_panel<DB: DrawingBackend>(
             .map_err(s)?;
     }
     for line in &panel.lines {
-        let c = colour(line.colour);
+        let c = crate::palette::colour(line.colour);
         let pts: Vec<(f64, f64)> = positive(&line.points).collect();
         if line.dashed {
             chart
@@ -233,7 +216,7 @@ fn draw_legend<DB: DrawingBackend>(
 ) -> std::result::Result<(), String> {
     let mut y = 60;
     for (name, c) in legend_entries(figure) {
-        legend_entry(area, y, &name, colour(c), false)?;
+        legend_entry(area, y, &name, crate::palette::colour(c), false)?;
         y += 24;
     }
     y += 10;
