@@ -16,20 +16,22 @@
 //!   Its distance `sqrt(|dp|^2 + (2 w sin(|dyaw|/2))^2)` never exceeds the edge cost
 //!   `|dp| + w |dyaw|` (and matches it to first order when one part dominates), so the ball of
 //!   radius `r` in the embedding contains every vertex within cost `r`, and "nearest" respects
-//!   the yaw part of the cost. (Positions only, with yaw left to the cost, is the simpler
-//!   choice; in a 10 x 10 x 1 m box with a 2 m steering range, `w_yaw = 0.5` and the default
-//!   cap it ended 15.2 % above the optimum after 20 000 iterations, the embedding 12.4 %.)
-//!   Convergence in the yaw dimension is slow either way: the same problem without the cap
-//!   (`k_rrt = 0`) is 4.6 % above after 20 000 iterations, with `w_yaw = 0` 0.07 %; with the
-//!   paper's 4 m steering range the optimum (three edges) is reached within 2 000 iterations.
-//!   The rewiring neighbourhood is the ball of radius
+//!   the yaw part of the cost (a positions-only tree would rank a vertex facing the other
+//!   way as near).
+//!   The rewiring neighbourhood ([`RrtStarConfig::k_rrt`]) is, by default, the k-nearest
+//!   RRT*'s: the `ceil(k_rrt ln n)` vertices with the smallest edge cost to the new vertex, at
+//!   any distance (found exactly through the embedding, whose distance bounds the cost from
+//!   below), as OMPL's RRT* does. With `k_rrt = 0` it is the radius RRT*'s ball of radius
 //!   `r(n) = min(gamma (ln n / n)^(1/d), steering_range)` with `d = 4` (the state dimension) and,
 //!   unless configured, the Karaman-Frazzoli constant
 //!   `gamma = 2 (1 + 1/d)^(1/d) (mu(X) / zeta_d)^(1/d)` with `mu(X)` the volume of the position
 //!   box times `2 pi` and `zeta_4 = pi^2 / 2` the volume of the unit 4-ball (as OMPL does).
-//!   In a thin height band that ball holds far more than `O(log n)` vertices, so it is capped to
-//!   its `ceil(k_rrt ln n)` nearest members ([`RrtStarConfig::k_rrt`], the k-nearest variant's
-//!   bound) and an iteration stays `O(log n)` (plus the cost propagation of rewiring).
+//!   An earlier near set, the `ceil(k_rrt ln n)` nearest *in the embedding* and inside that
+//!   ball, stalled: in a free 46 x 26 x 2 m box (the paper-like warehouse's band; start and goal
+//!   44 m apart with a half turn, `examples/rrt_convergence.rs`) it stayed 9 % above the
+//!   optimum from 20 000 to 100 000 iterations, because the ball forbids the long edges that
+//!   straighten an early path and the embedding admits neighbours of a very different yaw;
+//!   the exact k-nearest is 1.2-1.7 % above after 5 000 iterations.
 //! - **Goal**: a state; a vertex within [`RrtStarConfig::goal_tolerance`] (position) whose edge
 //!   to the exact goal state is valid is a goal candidate; the best solution is the candidate
 //!   minimising `cost(v) + c(v, goal)`, re-evaluated every iteration (rewiring lowers costs), so
@@ -136,11 +138,12 @@ pub struct RrtStarConfig {
     pub edge_resolution: f64,
     /// Largest yaw step (rad) between checked states along an edge.
     pub yaw_resolution: f64,
-    /// `k_RRT` of the k-nearest cap on the near set: at most `ceil(k_rrt ln n)` of the vertices
-    /// in the rewiring ball are considered (the k-nearest RRT* of Karaman & Frazzoli, Sec. 3.3,
-    /// needs `k_rrt > e (1 + 1/d)`, 3.40 for `d = 4`). The ball is positional, so it holds every
-    /// yaw and, in a thin height band, grows like `sqrt(n)` instead of `ln n`; the cap keeps an
-    /// iteration `O(log n)`. `0`: no cap (pure radius RRT*).
+    /// `k_RRT` of the k-nearest RRT* (Karaman & Frazzoli 2011, Sec. 3.3; OMPL's default): the
+    /// near set is the `ceil(k_rrt ln n)` vertices with the smallest edge cost to the new one,
+    /// at any distance (asymptotic optimality needs `k_rrt > e (1 + 1/d)`, 3.40 for `d = 4`).
+    /// `0`: the radius RRT* instead, every vertex in the ball of
+    /// [`RrtStarConfig::rewiring_radius`] (in a thin height band that ball grows like
+    /// `sqrt(n)` instead of `ln n`).
     pub k_rrt: f64,
     /// Seed of the sampler.
     pub seed: u64,
@@ -450,6 +453,60 @@ fn key(s: &State, w: f64) -> [f64; 5] {
     [s.position.x, s.position.y, s.position.z, w * cs, w * sn]
 }
 
+/// The rewiring neighbourhood of `new`. With a cap `k` (the k-nearest RRT* of Karaman &
+/// Frazzoli, as OMPL's default): the `k` vertices with the smallest edge cost to `new`, at any
+/// distance; without one: the vertices within embedding distance `r`.
+///
+/// The embedding distance never exceeds the edge cost (see the module docs), so the exact `k`
+/// nearest in edge cost are found from the embedding: the `2k` nearest in the embedding suffice
+/// when the `k`-th smallest edge cost among them is at most the largest embedding distance
+/// among them; otherwise one ball query of that edge cost holds them all.
+fn near_set(
+    kd: &MutableKdTree<f64, 5>,
+    tree: &Tree,
+    new: &State,
+    w_nn: f64,
+    yaw_weight: f64,
+    r: f64,
+    cap: Option<std::num::NonZeroUsize>,
+) -> Vec<usize> {
+    let q = key(new, w_nn);
+    let Some(k) = cap else {
+        return kd
+            .query(&q)
+            .within::<SquaredEuclidean<f64>>(r * r)
+            .execute()
+            .iter()
+            .map(|n| n.item as usize)
+            .collect();
+    };
+    let k = k.get();
+    let cost = |i: usize| edge_cost(&tree.states[i], new, yaw_weight);
+    let by_cost = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+    let m = std::num::NonZeroUsize::new(2 * k).unwrap_or(std::num::NonZeroUsize::MIN);
+    let first = kd.query(&q).nearest_n::<SquaredEuclidean<f64>>(m).execute();
+    let reach = first.iter().map(|n| n.distance).fold(0.0, f64::max).sqrt();
+    let mut found: Vec<(f64, usize)> = first
+        .iter()
+        .map(|n| (cost(n.item as usize), n.item as usize))
+        .collect();
+    found.sort_by(by_cost);
+    if found.len() == m.get() && found[k - 1].0 > reach {
+        // A vertex beyond the 2k nearest in the embedding may still cost less than the k-th.
+        let bound = found[k - 1].0;
+        found = kd
+            .query(&q)
+            .within::<SquaredEuclidean<f64>>(bound * bound)
+            .execute()
+            .iter()
+            .map(|n| (cost(n.item as usize), n.item as usize))
+            .collect();
+        found.sort_by(by_cost);
+    }
+    found.truncate(k);
+    found.into_iter().map(|(_, i)| i).collect()
+}
+
 /// Plans from `start` to `goal` with RRT* (see the module docs). Errors on bad parameters, a
 /// start outside the bounds or an invalid start state; an invalid or unreachable goal yields a
 /// result without a path.
@@ -571,19 +628,15 @@ pub fn plan(
         }
 
         // 4. Near set and the best valid parent.
-        let r = cfg.rewiring_radius(tree.len());
-        let within = match cfg.neighbour_cap(tree.len()) {
-            Some(k) => kd
-                .query(&key(&new, w_nn))
-                .nearest_n::<SquaredEuclidean<f64>>(k)
-                .within(r * r)
-                .execute(),
-            None => kd
-                .query(&key(&new, w_nn))
-                .within::<SquaredEuclidean<f64>>(r * r)
-                .execute(),
-        };
-        let mut near_set: Vec<usize> = within.iter().map(|q| q.item as usize).collect();
+        let mut near_set = near_set(
+            &kd,
+            &tree,
+            &new,
+            w_nn,
+            w,
+            cfg.rewiring_radius(tree.len()),
+            cfg.neighbour_cap(tree.len()),
+        );
         if !near_set.contains(&near_i) {
             near_set.push(near_i);
         }
@@ -680,6 +733,57 @@ pub fn plan(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The near set is exactly the brute-force answer on a tree of random states: with a cap
+    /// `k`, the `k` vertices of smallest edge cost (at any distance); without one, every vertex
+    /// within embedding distance `r`.
+    #[test]
+    fn near_set_equals_brute_force_k_nearest_in_edge_cost_and_the_radius_ball() {
+        let mut rng = StdRng::seed_from_u64(3);
+        let w = 0.5;
+        let random_state = |rng: &mut StdRng| {
+            State::new(
+                rng.random_range(0.0..40.0),
+                rng.random_range(0.0..20.0),
+                rng.random_range(0.0..2.0),
+                rng.random_range(-PI..PI),
+            )
+        };
+        let mut kd: MutableKdTree<f64, 5> = MutableKdTree::default();
+        let mut tree = Tree::default();
+        for i in 0..20_000 {
+            let s = random_state(&mut rng);
+            kd.add(&key(&s, w), i as u32).unwrap();
+            tree.push(s, None, 0.0, 0.0);
+        }
+        let d2 = |a: &[f64; 5], b: &[f64; 5]| (0..5).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>();
+        for trial in 0..200 {
+            let q = random_state(&mut rng);
+            // Radius mode: the embedding ball.
+            let r = 1.5;
+            let mut got = near_set(&kd, &tree, &q, w, w, r, None);
+            got.sort_unstable();
+            let want: Vec<usize> = (0..tree.len())
+                .filter(|&i| d2(&key(&tree.states[i], w), &key(&q, w)) <= r * r)
+                .collect();
+            assert_eq!(got, want, "trial {trial}: radius query");
+            // k-nearest mode: the k smallest edge costs, whatever the distance.
+            let k = 1 + trial % 60;
+            let got = near_set(&kd, &tree, &q, w, w, r, std::num::NonZeroUsize::new(k));
+            assert_eq!(got.len(), k, "trial {trial}");
+            let mut costs: Vec<f64> = (0..tree.len())
+                .map(|i| edge_cost(&tree.states[i], &q, w))
+                .collect();
+            costs.sort_by(f64::total_cmp);
+            let kth = costs[k - 1];
+            for &i in &got {
+                assert!(
+                    edge_cost(&tree.states[i], &q, w) <= kth,
+                    "trial {trial}: vertex {i} is not among the {k} cheapest"
+                );
+            }
+        }
+    }
 
     #[test]
     fn wrap_angle_lands_in_the_half_open_interval() {

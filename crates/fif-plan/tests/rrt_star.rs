@@ -321,3 +321,30 @@ proptest! {
         prop_assert!(costs.windows(2).all(|c| c[1] <= c[0]));
     }
 }
+
+/// The default (k-nearest) planner in a free box shaped like the paper-like warehouse's
+/// planning band, start and goal 44 m apart with a half turn of yaw: within 3 % of the optimum
+/// `44 + 0.5 pi` after 10 000 iterations. (The earlier near set, the k nearest in the embedding
+/// inside the rewiring ball, stayed 9-10 % above it up to 100 000 iterations.)
+#[test]
+fn the_k_nearest_planner_straightens_a_long_path_in_a_thin_band() {
+    let start = State::new(3.0, 24.25, 3.5, 0.0);
+    let goal = State::new(47.0, 24.25, 3.5, std::f64::consts::PI);
+    let optimum = 44.0 + 0.5 * std::f64::consts::PI;
+    for seed in 0..2 {
+        let cfg = RrtStarConfig {
+            bounds_min: [2.0, 2.0, 2.5],
+            bounds_max: [48.0, 28.0, 4.5],
+            steering_range: 4.0,
+            ..box_config(10_000, seed)
+        };
+        let r = plan(&cfg, &free, start, goal).unwrap();
+        assert!(
+            r.cost >= optimum - 1e-9 && r.cost <= 1.03 * optimum,
+            "seed {seed}: cost {} is {:.1} % above the optimum {optimum}",
+            r.cost,
+            100.0 * (r.cost / optimum - 1.0)
+        );
+        assert_consistent(&r, cfg.yaw_weight);
+    }
+}
