@@ -99,7 +99,7 @@ trajopt *ARGS:
 
 # Render and localize the planned motions with COLMAP (failure rates, Fig. traj_opt_acc).
 plan-eval *ARGS: setup
-    cargo run --release -p fif-experiments --bin plan_eval -- --config experiments/config/plan_eval.toml {{ARGS}}
+    cargo run --release -p fif-experiments --bin plan_eval -- --config experiments/config/plan_eval.toml --workers 2 {{ARGS}}
 
 # Issue 16's calibration, run before any information-aware planner: RRT* with No Info only in the
 # paper-like warehouse (5 seeds x 3 settings x 2 landmark sets), localized; the frozen rule: No Info
@@ -109,7 +109,7 @@ calibrate: setup
     mkdir -p out/calibration/results/warehouse results/calibration
     cp -r results/warehouse/paper-like out/calibration/results/warehouse/
     cargo run --release -p fif-experiments --bin rrt -- --out out/calibration --set 'maps=["No Info"]' --set 'worlds.conditions=["paper-like"]'
-    cargo run --release -p fif-experiments --bin plan_eval -- --out out/calibration --set 'planners=["rrt"]'
+    cargo run --release -p fif-experiments --bin plan_eval -- --out out/calibration --set 'planners=["rrt"]' --workers 2
     cp out/calibration/results/planning/failure_rates.csv out/calibration/results/planning/failure_rates.md results/calibration/
     cp out/calibration/results/planning/run.json results/calibration/plan_eval.run.json
     cp out/calibration/results/planning/rrt/summary.csv results/calibration/rrt_summary.csv

@@ -155,6 +155,8 @@ def map_known_poses(work_dir, image_dir, names, cams_from_world, cam, pairs, thr
         os.path.join(work_dir, "model.npz"),
         xyz=points["xyz"],
         descriptors=points["medoid"],
+        error=np.asarray(points["error"], dtype=np.float64),
+        max_angle=np.asarray(points["max_angle"], dtype=np.float64),
     )
     _save_tracks(work_dir, points)
     return json.dumps(
@@ -267,14 +269,14 @@ def _export_points(rec, db_path, names):
     }
 
 
-_TRACK_KEYS = ("xyz", "obs_point", "obs_image", "obs_kp", "obs_desc", "image_names",
-               "image_cam_from_world")
+_TRACK_KEYS = ("xyz", "error", "max_angle", "obs_point", "obs_image", "obs_kp", "obs_desc",
+               "image_names", "image_cam_from_world")
 
 
 def _save_tracks(work_dir, points):
     path = os.path.join(work_dir, "tracks.npz")
     tmp = path + ".tmp.npz"
-    np.savez(tmp, **{k: points[k] for k in _TRACK_KEYS})
+    np.savez(tmp, **{k: np.asarray(points[k]) for k in _TRACK_KEYS})
     os.replace(tmp, path)
 
 
@@ -295,6 +297,10 @@ def _load_tracks(model_dir):
         _save_tracks(model_dir, points)
         key = (os.path.abspath(model_dir), os.path.getmtime(path))
     t = np.load(path)
+    missing = [k for k in _TRACK_KEYS if k not in t.files]
+    if missing:
+        raise RuntimeError("%s lacks %s: the model was mapped by an older bridge; map it again"
+                           % (path, ", ".join(missing)))
     bank = {k: t[k] for k in _TRACK_KEYS}
     obs_point = bank["obs_point"]
     if len(obs_point) and np.any(np.diff(obs_point) < 0):
@@ -408,6 +414,17 @@ def _match_to_tracks(q, obs_unit, obs_point, num_points, ratio, max_distance):
     return qi[ok], p1[ok]
 
 
+def _admitted(error, max_angle, o):
+    """Which points the options' landmark filter admits (all without one): reprojection error
+    below ``max_reprojection_px`` and triangulation angle at least ``min_angle_deg``, the
+    paper's r2-a20 / r1-a30 SfM models (``fif_colmap::LandmarkFilter``)."""
+    f = o.get("landmark_filter")
+    if f is None:
+        return np.ones(len(error), dtype=bool)
+    return (np.asarray(error) < float(f["max_reprojection_px"])) & (
+        np.asarray(max_angle) >= float(f["min_angle_deg"]))
+
+
 def _in_frustum(xyz, cam_from_world, cam, margin):
     """Which points project into the view ``cam_from_world`` (row-major 3x4) in front of it,
     with ``margin`` (a fraction of the image size) around the image."""
@@ -482,7 +499,9 @@ def register_views(model_dir, image_paths, cam, options_json, priors):
     observation's descriptor, point-aware ratio test; `colmap`: COLMAP's matching and two-view
     verification against the mapping images, then the 2D-3D correspondences of their
     triangulated keypoints), ``ratio``, ``max_distance``, ``max_error_px``, ``threads``,
-    ``max_features``, ``frustum_prior`` and ``max_model_images``. ``priors``: per image a
+    ``max_features``, ``frustum_prior``, ``max_model_images`` and ``landmark_filter`` (None, or
+    ``max_reprojection_px`` and ``min_angle_deg``: only the points it admits are matched, the
+    paper's filtered SfM models). ``priors``: per image a
     ``cam_from_world`` (12 numbers) or None; with ``frustum_prior`` the candidates are the
     points (or mapping images) in that view's frustum, else all of them.
     """
@@ -504,9 +523,15 @@ def register_views(model_dir, image_paths, cam, options_json, priors):
         xyz = model["xyz"]
         md = model["descriptors"].astype(np.float32)
         md /= np.maximum(np.linalg.norm(md, axis=1, keepdims=True), 1e-12)
+        if o.get("landmark_filter") is not None and "error" not in model.files:
+            raise RuntimeError("%s/model.npz has no per-point errors (mapped by an older "
+                               "bridge): map it again to use a landmark filter" % model_dir)
+        admitted = (_admitted(model["error"], model["max_angle"], o)
+                    if "error" in model.files else np.ones(len(xyz), dtype=bool))
     else:
         bank = _load_tracks(model_dir)
         xyz = bank["xyz"]
+        admitted = _admitted(bank["error"], bank["max_angle"], o)
     extractor = pycolmap.FeatureExtractor.create(
         _extraction_options(o["threads"], o["max_features"]), pycolmap.Device.cpu
     )
@@ -520,18 +545,15 @@ def register_views(model_dir, image_paths, cam, options_json, priors):
         kp, desc = extractor.extract(bitmap)
         kp = np.asarray(pycolmap.keypoints_to_matrix(kp), dtype=np.float64)
         desc = np.asarray(desc.data, dtype=np.float32)
-        cand = np.arange(len(xyz)) if prior is None else np.where(
-            _in_frustum(xyz, prior, cam, 0.1))[0]
+        cand = np.where(admitted if prior is None else
+                        admitted & _in_frustum(xyz, prior, cam, 0.1))[0]
         if matcher == "medoid":
             qi, ci = _match_to_model(desc, md[cand], ratio, max_distance)
             pi = cand[ci]
         else:
-            if prior is None:
-                obs = np.arange(len(bank["obs_point"]))
-            else:
-                keep = np.zeros(len(xyz), dtype=bool)
-                keep[cand] = True
-                obs = np.where(keep[bank["obs_point"]])[0]
+            keep = np.zeros(len(xyz), dtype=bool)
+            keep[cand] = True
+            obs = np.where(keep[bank["obs_point"]])[0]
             # Renumber the candidate points 0..k-1 (their observations stay grouped).
             local = np.full(len(xyz), -1, dtype=np.int64)
             local[cand] = np.arange(len(cand))
@@ -588,6 +610,7 @@ def _register_colmap(model_dir, image_paths, cam, o, priors):
     bank = _load_tracks(model_dir)
     names = [str(n) for n in bank["image_names"]]
     xyz = bank["xyz"]
+    admitted = _admitted(bank["error"], bank["max_angle"], o)
     scratch = tempfile.mkdtemp(prefix="fif-colmap-query-")
     try:
         db_path = os.path.join(scratch, "database.db")
@@ -665,7 +688,9 @@ def _register_colmap(model_dir, image_paths, cam, o, priors):
                 ok = m[:, 1] < len(table)
                 m = m[ok]
                 pts = table[m[:, 1]]
-                for a, b in zip(m[pts >= 0, 0], pts[pts >= 0]):
+                use = pts >= 0
+                use[use] = admitted[pts[use]]
+                for a, b in zip(m[use, 0], pts[use]):
                     pairs2d3d.add((int(a), int(b)))
             corr = np.array(sorted(pairs2d3d), dtype=np.int64).reshape(-1, 2)
             _reseed()

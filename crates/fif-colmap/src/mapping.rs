@@ -16,8 +16,10 @@ use crate::python::Bridge;
 use crate::{cam_from_world_rows, content_key, render_views};
 
 /// Changes whenever the bridge maps differently for the same inputs (part of the cache key): 2 =
-/// reseeded, every stage on `threads` threads, the observation bank `tracks.npz` written.
-const MAPPING_VERSION: &str = "fif-colmap-mapping-2";
+/// reseeded, every stage on `threads` threads, the observation bank `tracks.npz` written; 3 =
+/// per-point reprojection error and triangulation angle in `model.npz` and `tracks.npz` (what
+/// [`crate::RegistrationOptions::landmark_filter`] reads).
+const MAPPING_VERSION: &str = "fif-colmap-mapping-3";
 
 /// How mapping views are chosen and matched.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

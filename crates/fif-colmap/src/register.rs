@@ -40,6 +40,7 @@ use fif_scene::Scene;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ColmapError, Result, io_err};
+use crate::landmarks::LandmarkFilter;
 use crate::mapping::SfmModel;
 use crate::python::Bridge;
 use crate::{cam_from_world_rows, pose_from_cam_from_world, render_views};
@@ -105,6 +106,10 @@ pub struct RegistrationOptions {
     pub threads: usize,
     /// Views per bridge call (bounds memory and lets progress show).
     pub batch: usize,
+    /// Match only the model's points that this filter admits: the paper registers against the
+    /// SfM model of each landmark set (r2-a20, r1-a30), not the unfiltered one. `None`: every
+    /// point.
+    pub landmark_filter: Option<LandmarkFilter>,
 }
 
 impl Default for RegistrationOptions {
@@ -123,6 +128,7 @@ impl Default for RegistrationOptions {
             max_features: 4096,
             threads: 2,
             batch: 16,
+            landmark_filter: None,
         }
     }
 }
@@ -317,6 +323,7 @@ pub fn register_images(
         "max_error_px": opts.max_error_px,
         "threads": opts.threads,
         "max_features": opts.max_features,
+        "landmark_filter": opts.landmark_filter,
     })
     .to_string();
     let mut out = Vec::with_capacity(images.len());

@@ -223,6 +223,53 @@ fn new_views_register_within_centimetres_with_every_matcher_and_a_plain_wall_fai
     }
 }
 
+/// The landmark filter restricts registration to the filtered SfM model: a filter that admits
+/// every point changes nothing, one that admits none leaves nothing to match, and r1-a30
+/// matches no more points than it holds, with every matcher.
+#[test]
+fn a_landmark_filter_registers_against_the_filtered_model_only() {
+    let Some(m) = mapped() else { return };
+    let views = &good_queries()[..2];
+    let n_r1 = LandmarkFilter::R1_A30.apply(&m.model.landmarks).len();
+    let everything = LandmarkFilter {
+        max_reprojection_px: f64::MAX,
+        min_angle_deg: -1.0,
+    };
+    let nothing = LandmarkFilter {
+        max_reprojection_px: 0.0,
+        min_angle_deg: 181.0,
+    };
+    for matcher in Matcher::ALL {
+        let who = matcher.name();
+        let with = |f: Option<LandmarkFilter>, name: &str| {
+            let opts = RegistrationOptions {
+                landmark_filter: f,
+                ..options(matcher)
+            };
+            register_rendered(&m.bridge, &m.model, &m.scene, views, views, &opts, name)
+        };
+        let full = with(None, &format!("filter-none-{who}"));
+        let all = with(Some(everything), &format!("filter-all-{who}"));
+        let none = with(Some(nothing), &format!("filter-nothing-{who}"));
+        let r1 = with(Some(LandmarkFilter::R1_A30), &format!("filter-r1-{who}"));
+        for k in 0..views.len() {
+            assert_eq!(all[k].num_matches, full[k].num_matches, "{who} view {k}");
+            assert_eq!(all[k].num_inliers, full[k].num_inliers, "{who} view {k}");
+            assert_eq!(all[k].estimate, full[k].estimate, "{who} view {k}");
+            assert_eq!(none[k].num_matches, 0, "{who} view {k}");
+            assert_eq!(none[k].rejected_by, Rejection::NoPose, "{who} view {k}");
+            // (Fewer points can pass more ratio tests, so r1-a30 may match more than the full
+            // model does; it cannot match more points than it has, one keypoint each.)
+            assert!(
+                r1[k].num_inlier_points <= n_r1,
+                "{who} view {k}: {} inlier points, r1-a30 has {n_r1}",
+                r1[k].num_inlier_points
+            );
+            assert!(r1[k].num_inlier_points > 0, "{who} view {k}: {:?}", r1[k]);
+        }
+    }
+}
+
 #[test]
 fn views_rendered_1_m_or_15_deg_off_their_claimed_pose_fail_by_the_error_rule() {
     let Some(m) = mapped() else { return };

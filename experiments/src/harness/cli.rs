@@ -30,6 +30,11 @@ pub struct Args {
     /// which picks up every shard's stored rows).
     #[arg(long)]
     pub shard: Option<Shard>,
+    /// Run the cases in this many processes (each takes a share of the cases, as with
+    /// `--shard`), then make the tables from their stored rows. For a stage bound by one
+    /// interpreter, such as the COLMAP registration; 1: in this process.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=64))]
+    pub workers: u16,
 }
 
 impl Args {

@@ -23,6 +23,7 @@ pub mod resume;
 mod runner;
 pub mod shard;
 pub mod table;
+pub mod workers;
 
 use std::sync::OnceLock;
 

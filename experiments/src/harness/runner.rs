@@ -46,6 +46,9 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         }
     }
     let shard = args.shard.unwrap_or(Shard::ALL);
+    if args.workers > 1 {
+        super::workers::run_workers(E::NAME, shard, usize::from(args.workers))?;
+    }
     let chosen: Vec<usize> = (0..cases.len())
         .filter(|&k| shard.takes(k) && (args.only.is_empty() || args.only.contains(&ids[k])))
         .collect();
@@ -218,6 +221,7 @@ mod tests {
             only: vec![],
             set: vec![],
             shard,
+            workers: 1,
         };
         run::<Toy>(&args).unwrap();
         let info = dir.path().join("out/results/toy/run.json");

@@ -151,7 +151,8 @@ fn planning_stages(quick: bool) -> Vec<Stage> {
     s.push(Stage {
         name: "plan_eval",
         binary: "plan_eval",
-        args: q(config_arg("plan_eval")),
+        // Two registration processes: each COLMAP bridge holds one Python interpreter.
+        args: q([config_arg("plan_eval"), vec!["--workers".into(), "2".into()]].concat()),
         inputs: vec![
             layout.model_pointer("paper-like"),
             layout.model_pointer("dense"),

@@ -29,6 +29,11 @@ pub struct Config {
     pub bootstrap_seed: u64,
     /// Bootstrap resamples.
     pub bootstrap_resamples: usize,
-    /// COLMAP registration (matcher, ratio test, RANSAC, the acceptance floors).
+    /// Register each run's views against the SfM model of its landmark set (the points that
+    /// pass its `r<px>-a<deg>` filter), as the paper's two SfM models; `false`: against the
+    /// unfiltered model (every landmark set alike).
+    pub register_against_landmark_set: bool,
+    /// COLMAP registration (matcher, ratio test, RANSAC, the acceptance floors); its
+    /// `landmark_filter` is set per run when `register_against_landmark_set` is on.
     pub registration: RegistrationOptions,
 }

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock};
 
-use fif_colmap::{Bridge, SfmModel, localize_views};
+use fif_colmap::{Bridge, LandmarkFilter, RegistrationOptions, SfmModel, localize_views};
 use fif_core::PinholeCamera;
 use fif_scene::Scene;
 use serde::{Deserialize, Serialize};
@@ -139,6 +139,24 @@ impl Drop for Scratch {
     }
 }
 
+/// The registration options of a run: the config's, restricted to the SfM model of the run's
+/// landmark set when the config says so.
+pub fn registration_for(config: &Config, key: &RunKey) -> Result<RegistrationOptions> {
+    let mut o = config.registration.clone();
+    if config.register_against_landmark_set {
+        let f = LandmarkFilter::parse(&key.landmarks).ok_or_else(|| {
+            err(format!(
+                "landmark set '{}' of run {} is not a filter name r<px>-a<deg> \
+                 (register_against_landmark_set needs one)",
+                key.landmarks,
+                key.id()
+            ))
+        })?;
+        o.landmark_filter = Some(f);
+    }
+    Ok(o)
+}
+
 /// Localizes the views of `case`.
 pub fn run(case: &Case, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
     let world = setup.world(config, &case.key.condition)?;
@@ -154,20 +172,21 @@ pub fn run(case: &Case, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
         .bridge
         .lock()
         .map_err(|_| err("the COLMAP bridge is poisoned"))?;
+    let opts = registration_for(config, &case.key)?;
     let regs = localize_views(
         &bridge,
         model,
         scene,
         &poses,
         &PinholeCamera::default(),
-        &config.registration,
+        &opts,
         &scratch.0,
         &|_, _| {},
     )
     .map_err(|e| err(format!("{}: {e}", case.poses.display())))?;
     drop(scratch);
     let k = &case.key;
-    let o = &config.registration;
+    let o = &opts;
     Ok(regs
         .iter()
         .enumerate()
