@@ -19,7 +19,8 @@ pub struct Args {
     /// `figures/` and `out/state/`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Run only these cases (comma separated case ids); tables and figures are not written.
+    /// Run only these cases (comma separated case ids; an id ending in `*` picks every case
+    /// it is a prefix of, `paper-like/*`); tables and figures are not written.
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
     /// Override one config key (repeatable): `--set rrt.time_budget_s=5.0`,

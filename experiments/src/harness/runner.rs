@@ -38,7 +38,7 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     let cases = E::cases_at(&loaded.config, &layout)?;
     let ids: Vec<String> = cases.iter().map(E::case_id).collect();
     for o in &args.only {
-        if !ids.contains(o) {
+        if !ids.iter().any(|id| picks(o, id)) {
             return Err(HarnessError::Usage(format!(
                 "--only: no case '{o}' (cases: {})",
                 ids.join(", ")
@@ -50,7 +50,9 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         super::workers::run_workers(E::NAME, shard, usize::from(args.workers))?;
     }
     let chosen: Vec<usize> = (0..cases.len())
-        .filter(|&k| shard.takes(k) && (args.only.is_empty() || args.only.contains(&ids[k])))
+        .filter(|&k| {
+            shard.takes(k) && (args.only.is_empty() || args.only.iter().any(|o| picks(o, &ids[k])))
+        })
         .collect();
     let state = layout.state(E::NAME);
     let bar = crate::progress(chosen.len(), E::NAME);
@@ -103,6 +105,15 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         compute_s,
     };
     info.write(E::NAME, &loaded.config, args.quick, &layout, started)
+}
+
+/// Whether the `--only` entry `pattern` picks the case `id`: equal, or a prefix of it when the
+/// entry ends with `*` (`paper-like/*`).
+fn picks(pattern: &str, id: &str) -> bool {
+    match pattern.strip_suffix('*') {
+        Some(prefix) => id.starts_with(prefix),
+        None => pattern == id,
+    }
 }
 
 fn write_outputs<E: Experiment>(rows: &[E::Row], ctx: &Ctx<'_, E>) -> Result<()> {
@@ -209,6 +220,28 @@ mod tests {
         fn tables(rows: &[ToyRow], _: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
             Ok(vec![TableOut::of("summary", rows)?])
         }
+    }
+
+    #[test]
+    fn only_takes_exact_ids_and_prefixes_ending_in_a_star() {
+        assert!(picks(
+            "paper-like/top/r2-a20/gp-det/seed-0",
+            "paper-like/top/r2-a20/gp-det/seed-0"
+        ));
+        assert!(!picks(
+            "paper-like/top",
+            "paper-like/top/r2-a20/gp-det/seed-0"
+        ));
+        assert!(picks("paper-like/*", "paper-like/top/r2-a20/gp-det/seed-0"));
+        assert!(picks(
+            "rrt/paper-like/*",
+            "rrt/paper-like/top/r1-a30/no-info/seed-4"
+        ));
+        assert!(!picks(
+            "rrt/paper-like/*",
+            "trajopt/paper-like/top/r1-a30/no-info"
+        ));
+        assert!(!picks("dense/*", "paper-like/top/r2-a20/gp-det/seed-0"));
     }
 
     fn run_toy(dir: &TestDir, config: &str, shard: Option<Shard>) -> serde_json::Value {
