@@ -152,7 +152,11 @@ fn planning_stages(quick: bool) -> Vec<Stage> {
         name: "plan_eval",
         binary: "plan_eval",
         // Two registration processes: each COLMAP bridge holds one Python interpreter.
-        args: q([config_arg("plan_eval"), vec!["--workers".into(), "2".into()]].concat()),
+        args: q([
+            config_arg("plan_eval"),
+            vec!["--workers".into(), "2".into()],
+        ]
+        .concat()),
         inputs: vec![
             layout.model_pointer("paper-like"),
             layout.model_pointer("dense"),
