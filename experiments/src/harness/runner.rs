@@ -3,7 +3,6 @@
 use std::time::Instant;
 
 use clap::Parser;
-use rayon::prelude::*;
 use serde::Serialize;
 
 use super::cli::Args;
@@ -78,7 +77,7 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         Ok(out)
     };
     let results: Vec<(Vec<E::Row>, f64, bool)> = if E::PARALLEL {
-        chosen.par_iter().map(|&k| one(k)).collect::<Result<_>>()?
+        run_parallel(&chosen, &one)?
     } else {
         chosen.iter().map(|&k| one(k)).collect::<Result<_>>()?
     };
@@ -105,6 +104,74 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         compute_s,
     };
     info.write(E::NAME, &loaded.config, args.quick, &layout, started)
+}
+
+/// Runs `f` on every item on [`rayon::current_num_threads`] plain threads (not rayon
+/// workers), in order of the items; the first error stops the taking of new items and is
+/// returned.
+///
+/// Not a rayon `par_iter`: a case that calls into another thread pool (polars writing a
+/// table installs its own) from a rayon worker makes that worker run other cases while it
+/// waits, so every case's table write waited for all later cases (a full RRT* run had 77 of 97
+/// finished plans unwritten and no resume marker), their recorded seconds included the nested
+/// cases, and the nesting deepened the stack by one case per plan.
+fn run_parallel<T: Send>(
+    items: &[usize],
+    f: &(dyn Fn(usize) -> Result<T> + Sync),
+) -> Result<Vec<T>> {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    let threads = rayon::current_num_threads().clamp(1, items.len().max(1));
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let slots: Vec<Mutex<Option<Result<T>>>> = items.iter().map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|scope| -> Result<()> {
+        let mut handles = Vec::new();
+        for t in 0..threads {
+            let worker = || {
+                while !failed.load(Ordering::Relaxed) {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&item) = items.get(i) else { break };
+                    let r = f(item);
+                    if r.is_err() {
+                        failed.store(true, Ordering::Relaxed);
+                    }
+                    if let Ok(mut slot) = slots[i].lock() {
+                        *slot = Some(r);
+                    }
+                }
+            };
+            let h = std::thread::Builder::new()
+                .name(format!("case-{t}"))
+                .stack_size(16 << 20)
+                .spawn_scoped(scope, worker)
+                .map_err(|e| {
+                    HarnessError::Experiment(format!("cannot start a case thread: {e}"))
+                })?;
+            handles.push(h);
+        }
+        for h in handles {
+            h.join()
+                .map_err(|_| HarnessError::Experiment("a case thread panicked".into()))?;
+        }
+        Ok(())
+    })?;
+    let mut out = Vec::with_capacity(items.len());
+    let mut first_err = None;
+    for slot in slots {
+        match slot.into_inner().ok().flatten() {
+            Some(Ok(v)) => out.push(v),
+            Some(Err(e)) => {
+                first_err.get_or_insert(e);
+            }
+            None => {}
+        }
+    }
+    match first_err {
+        Some(e) => Err(e),
+        None if out.len() == items.len() => Ok(out),
+        None => Err(HarnessError::Experiment("a case did not run".into())),
+    }
 }
 
 /// Whether the `--only` entry `pattern` picks the case `id`: equal, or a prefix of it when the
@@ -220,6 +287,45 @@ mod tests {
         fn tables(rows: &[ToyRow], _: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
             Ok(vec![TableOut::of("summary", rows)?])
         }
+    }
+
+    /// Cases run on plain threads: a case that waits on another rayon pool (as polars does when
+    /// it writes a table) does not start other cases meanwhile, every item runs once, the
+    /// results keep the items' order, and an error is returned.
+    #[test]
+    fn parallel_cases_run_once_in_order_and_never_nest() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let other = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let running = AtomicUsize::new(0);
+        let most = AtomicUsize::new(0);
+        let items: Vec<usize> = (0..40).collect();
+        let f = |k: usize| -> Result<usize> {
+            let now = running.fetch_add(1, Ordering::SeqCst) + 1;
+            most.fetch_max(now, Ordering::SeqCst);
+            other.install(|| std::thread::sleep(std::time::Duration::from_millis(2)));
+            running.fetch_sub(1, Ordering::SeqCst);
+            Ok(k * 10)
+        };
+        let out = run_parallel(&items, &f).unwrap();
+        assert_eq!(out, items.iter().map(|k| k * 10).collect::<Vec<_>>());
+        assert!(
+            most.load(Ordering::SeqCst) <= rayon::current_num_threads(),
+            "{} cases at once on {} threads",
+            most.load(Ordering::SeqCst),
+            rayon::current_num_threads()
+        );
+        let bad = |k: usize| -> Result<usize> {
+            if k == 7 {
+                Err(HarnessError::Experiment("case 7".into()))
+            } else {
+                Ok(k)
+            }
+        };
+        let e = run_parallel(&items, &bad).unwrap_err();
+        assert!(e.to_string().contains("case 7"), "{e}");
     }
 
     #[test]
