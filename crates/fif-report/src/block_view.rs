@@ -53,29 +53,8 @@ pub struct BlockScene {
     pub value_label: String,
 }
 
-/// Viridis-like anchors, dark (low) to bright (high).
-const ANCHORS: [(u8, u8, u8); 6] = [
-    (68, 1, 84),
-    (59, 82, 139),
-    (33, 145, 140),
-    (94, 201, 98),
-    (190, 220, 40),
-    (253, 231, 37),
-];
-
-/// The colour of `v` on `range` (linear between the anchors, clamped).
-pub fn colour_of(v: f64, range: [f64; 2]) -> RGBColor {
-    if !v.is_finite() {
-        return RGBColor(190, 190, 190);
-    }
-    let span = (range[1] - range[0]).max(1e-300);
-    let t = ((v - range[0]) / span).clamp(0.0, 1.0) * (ANCHORS.len() - 1) as f64;
-    let i = (t.floor() as usize).min(ANCHORS.len() - 2);
-    let f = t - i as f64;
-    let mix = |a: u8, b: u8| (a as f64 + f * (b as f64 - a as f64)).round() as u8;
-    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
+/// The colour of `v` on `range` (the sequential scale of [`crate::colour_bar`]).
+pub use crate::colour_bar::sequential as colour_of;
 
 fn s<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
@@ -155,37 +134,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     scene: &BlockScene,
 ) -> std::result::Result<(), String> {
-    let [lo, hi] = scene.value_range;
-    let mut chart = ChartBuilder::on(area)
-        .margin_top(40)
-        .margin_bottom(50)
-        .margin_right(8)
-        .y_label_area_size(78)
-        .build_cartesian_2d(0.0..1.0, lo..hi)
-        .map_err(s)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc(&scene.value_label)
-        .label_style(("sans-serif", 12))
-        .axis_desc_style(("sans-serif", 13))
-        .draw()
-        .map_err(s)?;
-    let n = 100;
-    chart
-        .draw_series((0..n).map(|i| {
-            let (a, b) = (
-                lo + (hi - lo) * i as f64 / n as f64,
-                lo + (hi - lo) * (i + 1) as f64 / n as f64,
-            );
-            Rectangle::new(
-                [(0.0, a), (1.0, b)],
-                colour_of(0.5 * (a + b), scene.value_range).filled(),
-            )
-        }))
-        .map_err(s)?;
-    Ok(())
+    crate::colour_bar::draw(area, scene.value_range, &scene.value_label, 40, 50)
 }
 
 /// The legend strip: landmarks, path, camera, obstacles, unevaluated cells.

@@ -18,6 +18,7 @@ mod audit;
 pub mod axis;
 pub mod block_view;
 pub mod boxplot;
+pub mod colour_bar;
 pub mod figure;
 pub mod legend;
 pub mod line;

@@ -17,8 +17,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor;
 
+use crate::colour_bar;
 use crate::figure::register_fonts;
 use crate::legend::{self, Entry, Swatch};
+use crate::palette;
 use crate::{ReportError, Result};
 
 /// A heading arrow: from `from` to `to` (plot coordinates), in the colour of path `path`.
@@ -57,6 +59,26 @@ pub struct TopView {
     pub headings: Vec<Heading>,
     /// Labelled markers (e.g. "start", "goal"), drawn as black-rimmed triangles with the text.
     pub markers: Vec<(String, [f64; 2])>,
+    /// Colours of the paths, by index; a path without one takes its palette colour.
+    pub path_colours: Vec<Option<RGBColor>>,
+    /// Points coloured by a value (e.g. RRT* vertices by insertion time), drawn over the edges
+    /// and under the paths, with a colour bar below the legend.
+    pub valued: Option<ValuedPoints>,
+}
+
+/// Points coloured by a value on the sequential scale of [`crate::colour_bar`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValuedPoints {
+    /// Legend entry.
+    pub name: String,
+    /// The points (x, y).
+    pub points: Vec<[f64; 2]>,
+    /// One value per point.
+    pub values: Vec<f64>,
+    /// The scale's range.
+    pub range: [f64; 2],
+    /// The colour bar's label (with its unit).
+    pub label: String,
 }
 
 impl TopView {
@@ -74,6 +96,8 @@ impl TopView {
             paths: Vec::new(),
             headings: Vec::new(),
             markers: Vec::new(),
+            path_colours: Vec::new(),
+            valued: None,
         }
     }
 
@@ -92,9 +116,31 @@ impl TopView {
     }
 }
 
-/// Colour of path/point set `i` (plotters' 99-colour palette, skipping its first pale entries).
-fn colour(i: usize) -> RGBAColor {
-    Palette99::pick(i).to_rgba()
+impl TopView {
+    /// The colour of path `i`: its own, else the palette's.
+    pub fn path_colour(&self, i: usize) -> RGBColor {
+        self.path_colours
+            .get(i)
+            .copied()
+            .flatten()
+            .unwrap_or_else(|| palette::colour(i))
+    }
+
+    /// The colour of point set `i` (palette colours after the paths').
+    pub fn set_colour(&self, i: usize) -> RGBColor {
+        palette::colour(self.paths.len() + i)
+    }
+
+    /// The pixel width of the column right of the plot: the legend, and the colour bar when
+    /// there are valued points.
+    fn side_width(&self) -> u32 {
+        let lw = legend::width(&legend_entries(self));
+        if self.valued.is_some() {
+            lw.max(colour_bar::WIDTH)
+        } else {
+            lw
+        }
+    }
 }
 
 fn s<E: std::fmt::Display>(e: E) -> String {
@@ -110,8 +156,8 @@ fn draw<DB: DrawingBackend>(
     v: &TopView,
 ) -> std::result::Result<(), String> {
     root.fill(&WHITE).map_err(s)?;
-    let lw = legend::width(&legend_entries(v));
-    let (plot, side) = root.split_horizontally(root.dim_in_pixel().0.saturating_sub(lw));
+    let (plot, side) =
+        root.split_horizontally(root.dim_in_pixel().0.saturating_sub(v.side_width()));
     let mut chart = ChartBuilder::on(&plot)
         .caption(&v.title, ("sans-serif", 20))
         .margin(14)
@@ -157,9 +203,25 @@ fn draw<DB: DrawingBackend>(
                 }),
         )
         .map_err(s)?;
-    let n_paths = v.paths.len();
+    if let Some(vp) = &v.valued {
+        chart
+            .draw_series(
+                vp.points
+                    .iter()
+                    .zip(&vp.values)
+                    .filter(|(p, _)| finite2(p))
+                    .map(|(p, &val)| {
+                        Circle::new(
+                            (p[0], p[1]),
+                            2,
+                            colour_bar::sequential(val, vp.range).filled(),
+                        )
+                    }),
+            )
+            .map_err(s)?;
+    }
     for (i, (_, pts)) in v.point_sets.iter().enumerate() {
-        let c = colour(n_paths + i);
+        let c = v.set_colour(i);
         chart
             .draw_series(
                 pts.iter()
@@ -169,7 +231,7 @@ fn draw<DB: DrawingBackend>(
             .map_err(s)?;
     }
     for (i, (_, pts)) in v.paths.iter().enumerate() {
-        let c = colour(i);
+        let c = v.path_colour(i);
         let line: Vec<(f64, f64)> = pts
             .iter()
             .filter(|p| finite2(p))
@@ -190,7 +252,7 @@ fn draw<DB: DrawingBackend>(
                 .map(|h| {
                     PathElement::new(
                         vec![(h.from[0], h.from[1]), (h.to[0], h.to[1])],
-                        colour(h.path).stroke_width(2),
+                        v.path_colour(h.path).stroke_width(2),
                     )
                 }),
         )
@@ -226,34 +288,44 @@ fn draw<DB: DrawingBackend>(
             )))
             .map_err(s)?;
     }
-    legend::draw(&side, &legend_entries(v), 40)?;
+    let entries = legend_entries(v);
+    legend::draw(&side, &entries, 40)?;
+    if let Some(vp) = &v.valued {
+        let below = 40 + legend::ROW * entries.len() as i32 + 30;
+        let (_, h) = side.dim_in_pixel();
+        let (_, bar) = side.split_vertically(below.clamp(0, h as i32 / 2));
+        colour_bar::draw(&bar, vp.range, &vp.label, 10, 50)?;
+    }
     root.present().map_err(s)
 }
 
 /// The legend: point sets, then paths, in their colours (a set or path with no finite point
 /// says "no data").
 fn legend_entries(v: &TopView) -> Vec<Entry> {
-    let rgb = |c: RGBAColor| RGBColor(c.0, c.1, c.2);
-    let n_paths = v.paths.len();
+    let valued = v.valued.iter().map(|vp| Entry {
+        name: vp.name.clone(),
+        swatch: Swatch::Dot(colour_bar::sequential(0.5, [0.0, 1.0])),
+        drawn: vp.points.iter().filter(|p| finite2(p)).count(),
+    });
     let sets = v
         .point_sets
         .iter()
         .enumerate()
         .map(|(i, (name, pts))| Entry {
             name: name.clone(),
-            swatch: Swatch::Dot(rgb(colour(n_paths + i))),
+            swatch: Swatch::Dot(v.set_colour(i)),
             drawn: pts.iter().filter(|p| finite2(p)).count(),
         });
     let paths = v.paths.iter().enumerate().map(|(i, (name, pts))| Entry {
         name: name.clone(),
         swatch: Swatch::Line {
-            colour: rgb(colour(i)),
+            colour: v.path_colour(i),
             width: 3,
             dashed: false,
         },
         drawn: pts.iter().filter(|p| finite2(p)).count(),
     });
-    sets.chain(paths).collect()
+    valued.chain(sets).chain(paths).collect()
 }
 
 /// Pixel size: the plan's aspect ratio at 1000 px width (clamped to 400-1000 px height) plus
@@ -262,7 +334,12 @@ fn size(v: &TopView) -> (u32, u32) {
     let w = (v.x_range[1] - v.x_range[0]).abs().max(1e-9);
     let h = (v.y_range[1] - v.y_range[0]).abs();
     let ph = (900.0 * h / w).clamp(400.0, 1000.0) as u32;
-    (1000 + legend::width(&legend_entries(v)), ph + 110)
+    let min_h = if v.valued.is_some() {
+        (40 + legend::ROW * legend_entries(v).len() as i32 + 260) as u32
+    } else {
+        0
+    };
+    (1000 + v.side_width(), (ph + 110).max(min_h))
 }
 
 /// Markers at one spot share a triangle and a label: `[("bottom start", p), ("diagonal start",
@@ -362,7 +439,7 @@ mod tests {
         let dims = size(&v);
         let drawn = crate::audit::texts(dims, |root| draw(root, &v));
         assert!(crate::audit::clipped(&drawn, dims).is_empty());
-        let plot_w = dims.0 - legend::width(&legend_entries(&v));
+        let plot_w = dims.0 - v.side_width();
         let label = drawn
             .iter()
             .find(|t| t.1 == "GP-det")
@@ -376,6 +453,35 @@ mod tests {
         assert!(top_view(&dir.join("bad"), &bad).is_err());
         assert!(!dir.join("bad.png").exists());
         std::fs::remove_dir_all(&dir).expect("cleanup");
+    }
+
+    #[test]
+    fn valued_points_get_a_legend_entry_and_a_colour_bar_beside_the_plot() {
+        let mut v = TopView::new("tree", [0.0, 50.0], [0.0, 30.0]);
+        v.valued = Some(ValuedPoints {
+            name: "vertices".into(),
+            points: (0..100).map(|i| [i as f64 * 0.4, 10.0]).collect(),
+            values: (0..100).map(|i| i as f64 * 0.015).collect(),
+            range: [0.0, 1.5],
+            label: "added at (s)".into(),
+        });
+        v.paths = vec![("path".into(), vec![[1.0, 1.0], [40.0, 20.0]])];
+        v.path_colours = vec![Some(RGBColor(0, 160, 0))];
+        assert_eq!(v.path_colour(0), RGBColor(0, 160, 0));
+        assert_eq!(v.path_colour(1), palette::colour(1));
+        let dims = size(&v);
+        let drawn = crate::audit::texts(dims, |root| draw(root, &v));
+        assert!(crate::audit::clipped(&drawn, dims).is_empty(), "{drawn:?}");
+        let plot_w = (dims.0 - v.side_width()) as i32;
+        for want in ["vertices", "added at (s)", "path"] {
+            let t = drawn
+                .iter()
+                .find(|t| t.1 == want)
+                .unwrap_or_else(|| panic!("'{want}' not drawn: {drawn:?}"));
+            assert!(t.0[0] >= plot_w, "'{want}' inside the plot: {t:?}");
+        }
+        // The colour bar's ticks span the scale.
+        assert!(drawn.iter().any(|t| t.1 == "0.0") && drawn.iter().any(|t| t.1 == "1.4"));
     }
 
     #[test]
