@@ -63,6 +63,9 @@ pub struct Config {
     pub esdf_resolution: f64,
     /// Fraction of the time budget whose vertices are kept in `tree.csv`.
     pub tree_window_fraction: f64,
+    /// The camera poses localized along a path (`path_poses.csv`): its vertices and, on an
+    /// edge longer than this (m), evenly spaced states at most this far apart.
+    pub view_spacing_m: f64,
     /// How the maps are built and thresholded (the region comes from the condition).
     pub build: MapBuildSpec,
     /// RRT* parameters (bounds and seed come from the condition and the case).
@@ -84,6 +87,12 @@ impl Config {
             return bad(format!(
                 "tree_window_fraction = {}: must be in [0, 1]",
                 self.tree_window_fraction
+            ));
+        }
+        if !(self.view_spacing_m.is_finite() && self.view_spacing_m > 0.0) {
+            return bad(format!(
+                "view_spacing_m = {}: must be > 0",
+                self.view_spacing_m
             ));
         }
         if !(self.esdf_resolution.is_finite() && self.esdf_resolution > 0.0) {

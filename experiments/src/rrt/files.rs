@@ -16,16 +16,33 @@ fn fe(e: fif_report::ReportError) -> String {
     e.to_string()
 }
 
-/// Writes the folder `dir` of `result` (the tree's vertices up to `window_s`).
+/// The states localized along `path`: its vertices and, on an edge longer than `spacing` (m),
+/// evenly spaced states at most `spacing` apart (position and shortest-arc yaw interpolated,
+/// as the planner checks its edges).
+pub fn view_states(path: &[State], spacing: f64) -> Vec<State> {
+    let mut out: Vec<State> = path.first().copied().into_iter().collect();
+    for w in path.windows(2) {
+        let d = (w[1].position - w[0].position).norm();
+        let n = ((d / spacing).ceil() as usize).max(1);
+        for i in 1..=n {
+            out.push(w[0].interpolate(&w[1], i as f64 / n as f64));
+        }
+    }
+    out
+}
+
+/// Writes the folder `dir` of `result` (the tree's vertices up to `window_s`; the views to
+/// localize at most `view_spacing` apart).
 pub fn write(
     dir: &Path,
     result: &RrtStarResult,
     validity: &Validity<'_>,
     window_s: f64,
+    view_spacing: f64,
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let path = result.path.clone().unwrap_or_default();
-    let poses: Vec<fif_core::Pose> = path
+    let poses: Vec<fif_core::Pose> = view_states(&path, view_spacing)
         .iter()
         .map(|s| validity.mount().camera_pose_level(&s.position, s.yaw))
         .collect();
@@ -88,4 +105,31 @@ fn write_tree(dir: &Path, result: &RrtStarResult, window_s: f64) -> Result<(), S
     .map_err(fe)?
     .write(dir, "tree")
     .map_err(fe)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn views_keep_every_vertex_and_are_at_most_the_spacing_apart() {
+        let path = vec![
+            State::new(0.0, 0.0, 1.0, 0.0),
+            State::new(1.0, 0.0, 1.0, 0.5),
+            State::new(11.0, 0.0, 1.0, 3.0),
+        ];
+        let v = view_states(&path, 4.0);
+        // 0 -> 1: one step; 1 -> 11 (10 m): three steps of 3.33 m.
+        assert_eq!(v.len(), 1 + 1 + 3);
+        for p in &path {
+            assert!(v.contains(p), "vertex {p:?} missing");
+        }
+        for w in v.windows(2) {
+            assert!((w[1].position - w[0].position).norm() <= 4.0 + 1e-12);
+        }
+        assert!((v[2].position.x - (1.0 + 10.0 / 3.0)).abs() < 1e-12);
+        assert!((v[2].yaw - (0.5 + 2.5 / 3.0)).abs() < 1e-12);
+        assert!(view_states(&[], 4.0).is_empty());
+        assert_eq!(view_states(&path[..1], 4.0).len(), 1);
+    }
 }

@@ -169,7 +169,8 @@ pub fn run(key: &RunKey, config: &Config, setup: &Setup, layout: &Layout) -> Res
         // the experiment.
         Err(e) => (no_plan(), e.to_string()),
     };
-    files::write(&dir, &result, &validity, window_s).map_err(HarnessError::Experiment)?;
+    files::write(&dir, &result, &validity, window_s, config.view_spacing_m)
+        .map_err(HarnessError::Experiment)?;
     let mut row = record(key, &result, &validity, &wm, map, &esdf, sg);
     row.note = note;
     println!(
