@@ -1,6 +1,6 @@
 //! Localization of the planned motions (Sec. VI-B, Table `tb:rrt_fail_rate`, Fig.
 //! `traj_opt_acc`): every camera pose a planner wrote (`path_poses.csv` of RRT*: the vertices of
-//! the final path; `traj_poses.csv` of the trajectory optimisation: every 0.1 s) is rendered in
+//! the final path and states between them at most `view_spacing_m` apart; `traj_poses.csv` of the trajectory optimisation: every 0.1 s) is rendered in
 //! its warehouse and registered by COLMAP against that condition's model. A failure is a view
 //! that is not accepted (pose, inlier and inlier-ratio floors) or whose error exceeds
 //! 0.5 m / 10 deg.

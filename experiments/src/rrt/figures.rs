@@ -4,7 +4,7 @@
 //! vertices and edges of GP-det and PC-det, per landmark set) and Fig. `rrt_r2_a20_top` (GP-det
 //! and No Info paths of every configuration with their headings).
 
-use fif_report::top_view::{Heading, TopView, top_view};
+use fif_report::top_view::{Heading, TopView, ValuedPoints, top_view};
 use fif_report::{Series, line_chart};
 
 use super::Rrt;
@@ -178,6 +178,7 @@ fn early_trees(
         let pts = read_xy(&dir, "tree");
         let parents = read_col(&dir, "tree", "parent");
         let ids = read_col(&dir, "tree", "vertex");
+        let added = read_col(&dir, "tree", "added_s");
         let index: std::collections::HashMap<u64, usize> = ids
             .iter()
             .enumerate()
@@ -197,7 +198,13 @@ fn early_trees(
             .enumerate()
             .filter_map(|(j, &p)| index.get(&(p as u64)).map(|&i| [pts[i], pts[j]]))
             .collect();
-        view.point_sets = vec![(format!("{label} vertices"), pts)];
+        view.valued = Some(ValuedPoints {
+            name: format!("{label} vertices ({})", pts.len()),
+            points: pts,
+            values: added,
+            range: [0.0, window.max(1e-3)],
+            label: "vertex added at (s)".into(),
+        });
         view.markers = start_goal_markers(ctx, &k)?;
         let name = format!("rrt_vert_top_{}_{}", k.landmarks.to_lowercase(), v.slug());
         top_view(&ctx.layout.figure(&stem(&name, cond)), &view).map_err(fe)?;

@@ -12,9 +12,12 @@ use super::run::configurations;
 use crate::harness::{Ctx, HarnessError, Result};
 use crate::layout::RunKey;
 use crate::planning::MapVariant;
+use crate::planning::WarehouseSelector;
 use crate::rrt::stem;
 use crate::run_files::{read_col, read_xy};
 use crate::worlds::WorldMaps;
+use fif_core::LandmarkSelector;
+use fif_core::PinholeCamera;
 
 fn fe(e: impl std::fmt::Display) -> HarnessError {
     HarnessError::Experiment(e.to_string())
@@ -48,10 +51,19 @@ pub fn draw(ctx: &Ctx<'_, TrajOpt>) -> Result<()> {
             let v = viz(cond, sg, &wm, &dirs);
             top_view(
                 &ctx.layout
-                    .figure(&stem(&format!("traj_opt_viz_{}", sg.name), cond)),
+                    .figure(&stem(&format!("traj_opt_viz_all_{}", sg.name), cond)),
                 &v,
             )
             .map_err(fe)?;
+            let selector = WarehouseSelector::new(&wm.world, &ctx.config.build);
+            if let Some(v) = viz_paper(cond, sg, &wm, &dirs, &selector) {
+                top_view(
+                    &ctx.layout
+                        .figure(&stem(&format!("traj_opt_viz_{}", sg.name), cond)),
+                    &v,
+                )
+                .map_err(fe)?;
+            }
             if i == 0 {
                 convergence(ctx, cond, sg, &dirs)?;
             }
@@ -71,8 +83,15 @@ fn convergence(
         .map(|(label, dir)| {
             let c = read_col(dir, "iterations", "cost");
             let c0 = c.first().copied().unwrap_or(1.0).abs().max(1e-300);
+            // A run that stopped at its initial guess is one point at (0, 1): the legend says
+            // so, since the point lies under every other line's start.
+            let name = if c.len() <= 1 {
+                format!("{label} (0 iterations)")
+            } else {
+                label.clone()
+            };
             Series {
-                name: label.clone(),
+                name,
                 points: c
                     .iter()
                     .enumerate()
@@ -146,6 +165,10 @@ fn viz(
             view.paths.push(("initial guess".into(), p));
         }
     }
+    let reference: Option<Vec<[f64; 2]>> = dirs
+        .iter()
+        .find(|(label, _)| label == "No Info")
+        .map(|(_, dir)| read_xy(dir, "body"));
     for (label, dir) in dirs {
         let p = read_xy(dir, "body");
         if p.is_empty() {
@@ -153,6 +176,14 @@ fn viz(
         }
         let yaw = read_col(dir, "body", "yaw");
         let k = view.paths.len();
+        // A trajectory that coincides with No Info's (within 1 cm everywhere) is drawn under
+        // it and says so, instead of hiding behind it unannounced.
+        let label = match &reference {
+            Some(r) if label != "No Info" && coincide(r, &p, 0.01) => {
+                format!("{label} (identical to No Info)")
+            }
+            _ => label.clone(),
+        };
         for (q, y) in p.iter().zip(&yaw).step_by(10) {
             view.headings.push(Heading {
                 path: k,
@@ -160,11 +191,63 @@ fn viz(
                 to: [q[0] + 0.8 * y.cos(), q[1] + 0.8 * y.sin()],
             });
         }
-        view.paths.push((label.clone(), p));
+        view.paths.push((label, p));
     }
     view.markers = vec![
         ("start".into(), [s[0], s[1]]),
         ("goal".into(), [g[0], g[1]]),
     ];
     view
+}
+
+/// Whether two sampled trajectories have the same length and lie within `tol` (m) everywhere.
+fn coincide(a: &[[f64; 2]], b: &[[f64; 2]], tol: f64) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]) <= tol)
+}
+
+/// The paper's Fig. `traj_opt_viz`: GP-det (green) against No Info (red), the sampled camera
+/// positions, the landmarks, and from a pose every second the lines to the landmarks it could
+/// match (in its image, and admitted by the maps' selection: view cone, distance, line of
+/// sight). `None` without both trajectories.
+fn viz_paper(
+    cond: &str,
+    sg: &StartGoal,
+    wm: &WorldMaps,
+    dirs: &[(String, std::path::PathBuf)],
+    selector: &WarehouseSelector,
+) -> Option<TopView> {
+    let find = |name: &str| dirs.iter().find(|(l, _)| l == name).map(|(_, d)| d);
+    let (none, gp) = (find("No Info")?, find("GP-det")?);
+    let pair: Vec<(String, std::path::PathBuf)> = vec![
+        ("No Info".into(), none.clone()),
+        ("GP-det".into(), gp.clone()),
+    ];
+    let mut view = viz(cond, sg, wm, &pair);
+    view.title = format!(
+        "GP-det against No Info, {cond} / {} / {} (lines: landmarks a pose every 1 s could match)",
+        sg.name, wm.world.name
+    );
+    // viz() puts the initial guess first, then the two trajectories.
+    let c = fif_report::palette::colour;
+    view.path_colours = vec![Some(c(8)), Some(c(1)), Some(c(2))];
+    let camera = PinholeCamera::default();
+    for dir in [none, gp] {
+        let Ok(poses) = fif_sim::read_poses(&dir.join("traj_poses.csv")) else {
+            continue;
+        };
+        for pose in poses.iter().step_by(10) {
+            let c = pose.translation;
+            let rt = pose.rotation.inverse();
+            for (i, l) in wm.world.landmarks.iter().enumerate() {
+                let pc = rt * (l.coords - c);
+                if camera.sees(pc.x, pc.y, pc.z) && selector.admits(&c, i, l) {
+                    view.edges.push([[c.x, c.y], [l.x, l.y]]);
+                }
+            }
+        }
+    }
+    Some(view)
 }
