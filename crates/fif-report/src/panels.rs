@@ -1,6 +1,11 @@
 //! Panels of line charts stacked vertically over one shared x axis (e.g. update time and memory
 //! against the step of an exploration), each with a linear or log10 y axis; series drawn as
 //! lines or as markers, with the legend to the right of each panel, outside its plot area.
+//!
+//! Series named `group: quantity` (e.g. `dense: blocks`, `paper-like: blocks`) take one colour
+//! per group, in the order the groups first appear over every panel, and one line style per
+//! quantity within a panel (solid, dashed, dotted), so that a comparison between groups reads
+//! by colour in every panel. A name without `: ` is its own group.
 
 use std::path::{Path, PathBuf};
 
@@ -65,11 +70,27 @@ fn tick(x: f64) -> String {
     }
 }
 
+/// The group of a series name: the text before `: `, or the whole name.
+fn group(name: &str) -> &str {
+    name.split_once(": ").map_or(name, |(g, _)| g)
+}
+
+/// The quantity of a series name: the text after `: `, or the whole name.
+fn quantity(name: &str) -> &str {
+    name.split_once(": ").map_or(name, |(_, q)| q)
+}
+
+/// Line patterns by quantity index: solid, dashed, dotted, then again.
+fn pattern(k: usize) -> Option<(u32, u32)> {
+    [None, Some((8, 5)), Some((2, 4))][k % 3]
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
     x: (f64, f64),
     x_label: &str,
+    groups: &[String],
 ) -> std::result::Result<(), String> {
     let series = shown(panel);
     let (y0, y1) = range(series.iter().flat_map(|s| s.1.iter().map(|p| p.1)), 0.05);
@@ -86,17 +107,44 @@ fn draw_panel<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(&panel.y_label)
+        .x_label_formatter(&|v| crate::axis::tick_label(*v))
         .y_label_formatter(&fmt)
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .draw()
         .map_err(s)?;
     let font = ("sans-serif", 13).into_font().color(&BLACK);
+    let mut quantities: Vec<&str> = Vec::new();
+    for (name, _, marker) in &series {
+        if !marker && !quantities.contains(&quantity(name)) {
+            quantities.push(quantity(name));
+        }
+    }
     for (i, (name, pts, marker)) in series.iter().enumerate() {
-        let c = Palette99::pick(i).to_rgba();
+        let g = groups.iter().position(|g| g == group(name)).unwrap_or(0);
+        let c = crate::palette::colour(g);
+        let dash = if *marker {
+            None
+        } else {
+            pattern(
+                quantities
+                    .iter()
+                    .position(|q| *q == quantity(name))
+                    .unwrap_or(0),
+            )
+        };
         if *marker {
             chart
                 .draw_series(pts.iter().map(|p| Cross::new(*p, 5, c.stroke_width(2))))
+                .map_err(s)?;
+        } else if let Some((on, off)) = dash {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    pts.clone(),
+                    on,
+                    off,
+                    c.stroke_width(2),
+                ))
                 .map_err(s)?;
         } else {
             chart
@@ -104,9 +152,24 @@ fn draw_panel<DB: DrawingBackend>(
                 .map_err(s)?;
         }
         let y = 30 + 22 * i as i32;
-        legend
-            .draw(&PathElement::new(vec![(8, y), (30, y)], c.stroke_width(3)))
-            .map_err(s)?;
+        if *marker {
+            legend
+                .draw(&Cross::new((19, y), 5, c.stroke_width(2)))
+                .map_err(s)?;
+        } else if let Some((on, off)) = dash {
+            let mut a = 8;
+            while a < 30 {
+                let b = (a + on as i32).min(30);
+                legend
+                    .draw(&PathElement::new(vec![(a, y), (b, y)], c.stroke_width(3)))
+                    .map_err(s)?;
+                a = b + off as i32;
+            }
+        } else {
+            legend
+                .draw(&PathElement::new(vec![(8, y), (30, y)], c.stroke_width(3)))
+                .map_err(s)?;
+        }
         legend
             .draw(&Text::new(name.clone(), (36, y - 7), font.clone()))
             .map_err(s)?;
@@ -144,8 +207,14 @@ pub fn stacked_lines(stem: &Path, title: &str, x_label: &str, panels: &[Panel]) 
         let root = BitMapBackend::new(&tmp, dims).into_drawing_area();
         root.fill(&WHITE).map_err(s)?;
         let root = root.titled(title, ("sans-serif", 20)).map_err(s)?;
+        let mut groups: Vec<String> = Vec::new();
+        for se in panels.iter().flat_map(|p| p.lines.iter().chain(&p.markers)) {
+            if !groups.iter().any(|g| g == group(&se.name)) {
+                groups.push(group(&se.name).to_string());
+            }
+        }
         for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
-            draw_panel(area, panel, x, x_label)?;
+            draw_panel(area, panel, x, x_label, &groups)?;
         }
         root.present().map_err(s)
     })();
@@ -187,6 +256,13 @@ mod tests {
         let png = stacked_lines(&dir.join("cost"), "cost", "step", &[log, lin]).expect("drawn");
         assert_eq!(&std::fs::read(&png).expect("png")[1..4], b"PNG");
         assert!(stacked_lines(&dir.join("none"), "x", "y", &[]).is_err());
+        assert_eq!(
+            (group("dense: blocks"), quantity("dense: blocks")),
+            ("dense", "blocks")
+        );
+        assert_eq!((group("memory"), quantity("memory")), ("memory", "memory"));
+        assert_eq!((pattern(0), pattern(3)), (None, None));
+        assert!(pattern(1).is_some() && pattern(2).is_some() && pattern(1) != pattern(2));
         assert_eq!(
             (tick(0.5), tick(2.0), tick(1e-4)),
             ("0.5".into(), "2".into(), "1e-4".into())

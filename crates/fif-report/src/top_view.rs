@@ -169,6 +169,8 @@ fn draw<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc("x (m)")
         .y_desc("y (m)")
+        .x_label_formatter(&|v| crate::axis::tick_label(*v))
+        .y_label_formatter(&|v| crate::axis::tick_label(*v))
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .light_line_style(WHITE)
@@ -204,6 +206,8 @@ fn draw<DB: DrawingBackend>(
         )
         .map_err(s)?;
     if let Some(vp) = &v.valued {
+        // Small dots for a dense set, so that its colours stay readable.
+        let r = if vp.points.len() > 5000 { 1 } else { 2 };
         chart
             .draw_series(
                 vp.points
@@ -213,7 +217,7 @@ fn draw<DB: DrawingBackend>(
                     .map(|(p, &val)| {
                         Circle::new(
                             (p[0], p[1]),
-                            2,
+                            r,
                             colour_bar::sequential(val, vp.range).filled(),
                         )
                     }),

@@ -3,7 +3,6 @@
 use std::time::Instant;
 
 use clap::Parser;
-use serde::Serialize;
 
 use super::cli::Args;
 use super::error::io_error;
@@ -28,6 +27,9 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     let started = Instant::now();
     let config_path = args.config_path(E::NAME);
     let loaded = config::load::<E::Config>(&config_path, args.quick, &args.set)?;
+    // The commit is read now: a commit made while the cases run must not be recorded as the
+    // code that ran them.
+    let info = fif_report::RunInfo::start(E::NAME, &loaded.config, 0, args.quick);
     let layout = match (&args.out, args.quick) {
         (Some(root), _) => Layout::under(root),
         (None, true) => Layout::quick(),
@@ -96,14 +98,14 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     }
     let rows: Vec<E::Row> = results.into_iter().flat_map(|r| r.0).collect();
     write_outputs::<E>(&rows, &ctx)?;
-    let info = Provenance {
+    let provenance = Provenance {
         config_file: config_path.display().to_string(),
         overlay: loaded.overlay.map(|p| p.display().to_string()),
         cases: cases.len(),
         resumed,
         compute_s,
     };
-    info.write(E::NAME, &loaded.config, args.quick, &layout, started)
+    provenance.write(info, E::NAME, &layout, started)
 }
 
 /// Runs `f` on every item on [`rayon::current_num_threads`] plain threads (not rayon
@@ -213,15 +215,13 @@ struct Provenance {
 }
 
 impl Provenance {
-    fn write<C: Serialize>(
+    fn write(
         self,
+        mut info: fif_report::RunInfo,
         name: &str,
-        config: &C,
-        quick: bool,
         layout: &Layout,
         started: Instant,
     ) -> Result<()> {
-        let mut info = fif_report::RunInfo::start(name, config, 0, quick);
         info.duration_s = started.elapsed().as_secs_f64();
         let mut v = serde_json::to_value(&info).map_err(|e| HarnessError::Table(e.to_string()))?;
         if let Some(o) = v.as_object_mut() {
@@ -244,7 +244,7 @@ mod tests {
     use super::*;
     use crate::harness::TableOut;
     use crate::testdir::TestDir;
-    use serde::Deserialize;
+    use serde::{Deserialize, Serialize};
 
     struct Toy;
 

@@ -87,8 +87,10 @@ pub fn section(dir: &Path) -> Result<String, String> {
          2 m robot radius, a survey of forward-looking passes; frozen before any information-aware\n\
          planner ran) and `dense` (noise texture on every surface, 3 m aisles, 0.8 m radius).\n\
          COLMAP (pycolmap 4.2.1, one thread) maps each from known poses and localizes the planned\n\
-         views; a view fails when it is not accepted (30 inliers, ratio 0.25) or is off by more than\n\
-         0.5 m / 10 deg. Pipeline: `just map-warehouse`, `just rrt`, `just trajopt`, `just plan-eval`.\n\n",
+         views against the SfM model of the run's landmark set (r2-a20 or r1-a30, as the paper's two\n\
+         models); a view fails when it is not accepted (30 inliers, ratio 0.25) or is off by more than\n\
+         0.5 m / 10 deg. RRT* views: the path's vertices and states at most 4 m apart between them.\n\
+         Pipeline: `just map-warehouse`, `just rrt`, `just trajopt`, `just plan-eval`.\n\n",
     );
     warehouse(dir, &mut s);
     calibration(dir, &mut s);
@@ -118,6 +120,15 @@ pub fn section(dir: &Path) -> Result<String, String> {
             .collect();
         rrt_table(dir, cond, &owned, &mut s);
         claims(dir, cond, &owned, &mut s);
+    }
+    for cond in ["paper-like", "dense"] {
+        if !conds.iter().any(|c| c == cond) {
+            let _ = writeln!(
+                s,
+                "_Condition `{cond}` has not been run on this protocol: no localized runs of it in \
+                 `results/planning/localization.csv`._\n"
+            );
+        }
     }
     s.push_str(&run_line(&dir.join("planning"), "rrt"));
     s.push('\n');

@@ -2,7 +2,8 @@
 //! `sim_quad_vis` and `1st_order_poly`.
 
 use fif_core::visibility::{QuadraticVisibility, sigmoid_visibility};
-use fif_report::{Series, line_chart};
+use fif_report::line::LineChart;
+use fif_report::{Series, line_chart, line_charts};
 
 use super::Config;
 use crate::figure_names::{self, FigureKind};
@@ -102,25 +103,33 @@ pub fn draw(config: &Config, layout: &Layout) -> Result<()> {
     ];
     let title = "Quadratic visibility in the simulation (90 deg FoV)";
     chart(layout, FigureKind::SimQuadVis, title, &sim)?;
-    // 1st_order_poly: v = 0.5 cos + 0.5 against binary visibilities of several FoVs.
-    let mut lin = vec![Series {
+    // 1st_order_poly: v = 0.5 cos + 0.5 against the binary visibility of each FoV, one panel
+    // per FoV (the binary steps coincide at 0 and 1, so overlaid they hide each other).
+    let poly = Series {
         name: "0.5 cos(theta) + 0.5".into(),
         points: thetas
             .iter()
             .map(|&t| (t, 0.5 * t.to_radians().cos() + 0.5))
             .collect(),
-    }];
-    for &a in &config.alpha_deg {
-        lin.push(binary_series(
-            &format!("binary, alpha = {a} deg"),
-            &thetas,
-            a,
-        ));
-    }
-    chart(
-        layout,
-        FigureKind::FirstOrderPoly,
-        "First-order polynomial visibility (p = 1)",
-        &lin,
-    )
+    };
+    let panels: Vec<LineChart> = config
+        .alpha_deg
+        .iter()
+        .map(|&a| {
+            LineChart::new(
+                &format!("First-order polynomial visibility (p = 1) against alpha = {a} deg"),
+                "theta (deg)",
+                "visibility",
+                &[
+                    poly.clone(),
+                    binary_series(&format!("binary, alpha = {a} deg"), &thetas, a),
+                ],
+            )
+        })
+        .collect();
+    line_charts(
+        &layout.figure(&figure_names::stem(FigureKind::FirstOrderPoly, &[])?),
+        &panels,
+    )?;
+    Ok(())
 }

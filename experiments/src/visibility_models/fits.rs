@@ -4,7 +4,8 @@
 
 use fif_core::visibility::{fit_monotone_polynomial, sigmoid_visibility};
 use fif_core::{GpVisibility, Vector3, VisibilityApprox};
-use fif_report::{Series, line_chart};
+use fif_report::line::LineChart;
+use fif_report::{Series, line_charts};
 use nalgebra::{Rotation3, Unit};
 use serde::{Deserialize, Serialize};
 
@@ -85,23 +86,36 @@ pub fn evaluate(fit: Fit, thetas: &[f64]) -> Result<(Row, Series)> {
     }
 }
 
-/// Fig. `visibility_fits`: the sigmoid and every fit of the config.
+/// Fig. `visibility_fits`: the sigmoid and every fit of the config, the GP fits and the
+/// polynomial fits in two panels (overlaid, the fits hid the sigmoid they approximate).
 pub fn draw(ctx: &Ctx<'_, VisibilityModels>) -> Result<()> {
     let thetas = thetas(ctx.config);
-    let mut series = vec![Series {
+    let reference = Series {
         name: "sigmoid k_s = 15".into(),
         points: sigmoid(&thetas),
-    }];
+    };
+    let (mut gp, mut poly) = (vec![reference.clone()], vec![reference]);
     for fit in <VisibilityModels as crate::harness::Experiment>::cases(ctx.config)? {
-        series.push(evaluate(fit, &thetas)?.1);
+        let is_gp = matches!(fit, Fit::Gp(_));
+        let series = evaluate(fit, &thetas)?.1;
+        if is_gp {
+            gp.push(series);
+        } else {
+            poly.push(series);
+        }
     }
-    line_chart(
+    let panel = |what: &str, series: &[Series]| {
+        LineChart::new(
+            &format!("{what} fits of the sigmoid (k_s = 15, alpha = 45 deg)"),
+            "theta (deg)",
+            "visibility",
+            series,
+        )
+    };
+    line_charts(
         &ctx.layout
             .figure(&figure_names::stem(FigureKind::VisibilityFits, &[])?),
-        "GP and polynomial fits of the sigmoid (k_s = 15, alpha = 45 deg)",
-        "theta (deg)",
-        "visibility",
-        &series,
+        &[panel("GP", &gp), panel("Monotone polynomial", &poly)],
     )?;
     Ok(())
 }
