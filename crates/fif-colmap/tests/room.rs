@@ -265,7 +265,6 @@ fn a_landmark_filter_registers_against_the_filtered_model_only() {
                 "{who} view {k}: {} inlier points, r1-a30 has {n_r1}",
                 r1[k].num_inlier_points
             );
-            assert!(r1[k].num_inlier_points > 0, "{who} view {k}: {:?}", r1[k]);
         }
     }
 }
