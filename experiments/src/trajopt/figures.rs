@@ -209,9 +209,9 @@ fn coincide(a: &[[f64; 2]], b: &[[f64; 2]], tol: f64) -> bool {
 }
 
 /// The paper's Fig. `traj_opt_viz`: GP-det (green) against No Info (red), the sampled camera
-/// positions, the landmarks, and from a pose every second the lines to the landmarks it could
-/// match (in its image, and admitted by the maps' selection: view cone, distance, line of
-/// sight). `None` without both trajectories.
+/// positions, the landmarks, and from a pose every 2 s lines to (up to 12 of) the landmarks in
+/// the plot it could match (in its image, and admitted by the maps' selection: view cone,
+/// distance, line of sight). `None` without both trajectories.
 fn viz_paper(
     cond: &str,
     sg: &StartGoal,
@@ -227,27 +227,44 @@ fn viz_paper(
     ];
     let mut view = viz(cond, sg, wm, &pair);
     view.title = format!(
-        "GP-det against No Info, {cond} / {} / {} (lines: landmarks a pose every 1 s could match)",
+        "GP-det against No Info, {cond} / {} / {} (lines: landmarks a pose every 2 s could match)",
         sg.name, wm.world.name
     );
     // viz() puts the initial guess first, then the two trajectories.
     let c = fif_report::palette::colour;
-    view.path_colours = vec![Some(c(8)), Some(c(1)), Some(c(2))];
+    view.path_colours = vec![Some(c(4)), Some(c(1)), Some(c(2))];
     let camera = PinholeCamera::default();
+    let (xr, yr) = (view.x_range, view.y_range);
+    let inside =
+        |l: &fif_core::Point3| l.x >= xr[0] && l.x <= xr[1] && l.y >= yr[0] && l.y <= yr[1];
     for dir in [none, gp] {
         let Ok(poses) = fif_sim::read_poses(&dir.join("traj_poses.csv")) else {
             continue;
         };
-        for pose in poses.iter().step_by(10) {
+        // A pose every 2 s; of the landmarks it could match inside the plot, at most
+        // LINES_PER_POSE evenly spread (hundreds of lines per pose hide the plan).
+        for pose in poses.iter().step_by(20) {
             let c = pose.translation;
             let rt = pose.rotation.inverse();
-            for (i, l) in wm.world.landmarks.iter().enumerate() {
-                let pc = rt * (l.coords - c);
-                if camera.sees(pc.x, pc.y, pc.z) && selector.admits(&c, i, l) {
-                    view.edges.push([[c.x, c.y], [l.x, l.y]]);
-                }
+            let seen: Vec<&fif_core::Point3> = wm
+                .world
+                .landmarks
+                .iter()
+                .enumerate()
+                .filter(|(i, l)| {
+                    let pc = rt * (l.coords - c);
+                    inside(l) && camera.sees(pc.x, pc.y, pc.z) && selector.admits(&c, *i, l)
+                })
+                .map(|(_, l)| l)
+                .collect();
+            let step = seen.len().div_ceil(LINES_PER_POSE).max(1);
+            for l in seen.iter().step_by(step) {
+                view.edges.push([[c.x, c.y], [l.x, l.y]]);
             }
         }
     }
     Some(view)
 }
+
+/// Lines drawn from one pose of Fig. `traj_opt_viz` to the landmarks it could match.
+const LINES_PER_POSE: usize = 12;
