@@ -83,8 +83,10 @@ fn convergence(
         .map(|(label, dir)| {
             let c = read_col(dir, "iterations", "cost");
             let c0 = c.first().copied().unwrap_or(1.0).abs().max(1e-300);
-            // A run that stopped at its initial guess is one point at (0, 1): the legend says
-            // so, since the point lies under every other line's start.
+            // A run that stopped at its initial guess is one point at (0, 0): the legend says
+            // so, since the point lies under every other line's start. (Log scale: several
+            // runs fall by orders of magnitude and lay on top of each other near 0 on a
+            // linear axis.)
             let name = if c.len() <= 1 {
                 format!("{label} (0 iterations)")
             } else {
@@ -95,7 +97,7 @@ fn convergence(
                 points: c
                     .iter()
                     .enumerate()
-                    .map(|(k, y)| (k as f64, y / c0))
+                    .map(|(k, y)| (k as f64, (y / c0).log10()))
                     .collect(),
             }
         })
@@ -107,7 +109,7 @@ fn convergence(
             sg.name
         ),
         "L-BFGS iteration",
-        "cost / initial cost",
+        "log10(cost / initial cost)",
         &series,
     )
     .map_err(fe)
