@@ -78,10 +78,17 @@ fn convergence(
     sg: &StartGoal,
     dirs: &[(String, std::path::PathBuf)],
 ) -> Result<()> {
+    let reference = dirs
+        .iter()
+        .find(|(label, _)| label == "No Info")
+        .map(|(_, dir)| read_col(dir, "iterations", "cost"));
     let series: Vec<Series> = dirs
         .iter()
         .map(|(label, dir)| {
             let c = read_col(dir, "iterations", "cost");
+            // A run whose cost history equals No Info's (an inert information term) is drawn
+            // under it: the legend says so.
+            let same = label != "No Info" && reference.as_ref().is_some_and(|r| *r == c);
             let c0 = c.first().copied().unwrap_or(1.0).abs().max(1e-300);
             // A run that stopped at its initial guess is one point at (0, 0): the legend says
             // so, since the point lies under every other line's start. (Log scale: several
@@ -89,6 +96,8 @@ fn convergence(
             // linear axis.)
             let name = if c.len() <= 1 {
                 format!("{label} (0 iterations)")
+            } else if same {
+                format!("{label} (identical to No Info)")
             } else {
                 label.clone()
             };
