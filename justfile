@@ -51,6 +51,10 @@ timing *ARGS:
 scaling *ARGS:
     cargo run --release -p fif-experiments --bin scaling -- --config experiments/config/scaling.toml {{ARGS}}
 
+# The f32 path against f64: speed, memory, error, and the planning decisions of f32 maps.
+precision *ARGS:
+    cargo run --release -p fif-experiments --bin precision -- --config experiments/config/precision.toml {{ARGS}}
+
 # Figs. sim_orient_boxplot and sim_viz.
 optimal-views *ARGS:
     cargo run --release -p fif-experiments --bin optimal_views -- --config experiments/config/optimal_views.toml {{ARGS}}

@@ -29,6 +29,7 @@ pub mod pipeline;
 #[cfg(feature = "colmap")]
 pub mod plan_eval;
 pub mod planning;
+pub mod precision;
 pub mod rrt;
 pub mod run_files;
 pub mod scaling;

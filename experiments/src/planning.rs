@@ -405,7 +405,7 @@ impl PlanningMap {
 }
 
 /// The visibility model of a field variant (None for No Info and the point cloud).
-fn variant_model(
+pub fn variant_model(
     variant: &MapVariant,
     spec: &MapBuildSpec,
 ) -> Result<Option<VisibilityModel>, String> {
@@ -421,7 +421,8 @@ fn variant_model(
     }
 }
 
-fn factor_kind(metric: Metric) -> FactorKind {
+/// The factor a field thresholded on `metric` stores: the trace factor for the trace.
+pub fn factor_kind(metric: Metric) -> FactorKind {
     if metric == Metric::Trace {
         FactorKind::Trace
     } else {

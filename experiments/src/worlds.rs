@@ -159,15 +159,16 @@ pub fn run_keys(
     source: &WorldSource,
     maps: &[String],
     configs: &dyn Fn(&str) -> Result<Vec<String>>,
-    seeds: &[Option<u64>],
+    seeds: &dyn Fn(&str) -> Result<Vec<Option<u64>>>,
 ) -> Result<Vec<crate::layout::RunKey>> {
     let maps = MapVariant::parse_all(maps).map_err(HarnessError::Experiment)?;
     let mut keys = Vec::new();
     for cond in &source.conditions {
+        let seeds = seeds(cond)?;
         for config in configs(cond)? {
             for lm in &source.landmark_sets {
                 for map in &maps {
-                    for &seed in seeds {
+                    for &seed in &seeds {
                         keys.push(crate::layout::RunKey {
                             experiment: experiment.into(),
                             condition: cond.clone(),

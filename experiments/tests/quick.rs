@@ -71,6 +71,21 @@ fn quick_experiments_write_results_figures_and_the_page() {
         exists(&out.join("summary.parquet"));
         exists(&out.join("run.json"));
     }
+    // The f32 path: the paper-setting part (the planning part needs the COLMAP landmark sets;
+    // the quick pipeline runs it after map_warehouse).
+    run(
+        env!("CARGO_BIN_EXE_precision"),
+        &[
+            "--quick",
+            "--config",
+            &config("precision"),
+            "--out",
+            root.0.to_str().unwrap(),
+            "--set",
+            "planning.variants=[]",
+        ],
+    );
+    exists(&res.join("precision/summary.csv"));
     // The files written are exactly the figure table's: every PNG has a row, every row a PNG
     // (and its SVG twin).
     let pngs: Vec<String> = std::fs::read_dir(&fig)
@@ -108,6 +123,8 @@ fn quick_experiments_write_results_figures_and_the_page() {
         "sim_orient_boxplot",
         "cont_motion_info",
         "How the cost grows",
+        "An f32 path, measured",
+        "Recommended default for planning maps",
         "Cost grows with N_s",
         "subsec:inc_update",
         "reproduced",

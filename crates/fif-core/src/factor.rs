@@ -68,6 +68,28 @@ pub const OUTER_PRODUCT_MAX_COMPONENTS: usize = 24;
 /// path sums chunk products (equal within rounding).
 pub const FACTOR_CHUNK: usize = 1 << 14;
 
+/// The precision of the build's GEMM `S^T U` (the information factor above
+/// [`OUTER_PRODUCT_MAX_COMPONENTS`] components; the outer-product and trace paths stay f64).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GemmPrecision {
+    /// f64 throughout (the default).
+    #[default]
+    F64,
+    /// The samples and landmark FIMs are rounded to f32 and multiplied in f32 (twice the
+    /// numbers per vector register); each chunk's product is added into an f64 sum, and the
+    /// positional map (the GP's `K^{-1}`) is applied in f64.
+    F32,
+}
+
+/// The f32 operands and product of a [`GemmPrecision::F32`] GEMM.
+#[derive(Debug, Clone)]
+struct GemmF32 {
+    samples: Vec<f32>,
+    fims: Vec<f32>,
+    product: DMatrix<f32>,
+}
+
 /// Reusable buffers for [`positional_factor`] (one per worker thread).
 #[derive(Debug, Clone)]
 pub struct FactorScratch {
@@ -78,6 +100,7 @@ pub struct FactorScratch {
     fims: Vec<f64>,
     traces: Vec<f64>,
     product: DMatrix<f64>,
+    f32_gemm: Option<GemmF32>,
 }
 
 impl FactorScratch {
@@ -103,6 +126,29 @@ impl FactorScratch {
             fims: vec![0.0; ld * SYM6_LEN],
             traces: vec![0.0; ld],
             product: DMatrix::zeros(n, SYM6_LEN),
+            f32_gemm: None,
+        }
+    }
+
+    /// These buffers with the GEMM in `precision`.
+    pub fn with_gemm(mut self, precision: GemmPrecision) -> Self {
+        let n = self.product.nrows();
+        self.f32_gemm = match precision {
+            GemmPrecision::F64 => None,
+            GemmPrecision::F32 => Some(GemmF32 {
+                samples: vec![0.0; self.ld * n],
+                fims: vec![0.0; self.ld * SYM6_LEN],
+                product: DMatrix::zeros(n, SYM6_LEN),
+            }),
+        };
+        self
+    }
+
+    /// The precision of this scratch's GEMM.
+    pub fn gemm(&self) -> GemmPrecision {
+        match self.f32_gemm {
+            None => GemmPrecision::F64,
+            Some(_) => GemmPrecision::F32,
         }
     }
 }
@@ -124,7 +170,8 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
     let n = model.len();
     debug_assert_eq!(out.len(), n * kind.width());
     if scratch.product.nrows() != n {
-        *scratch = FactorScratch::with_capacity(model, scratch.ld);
+        let gemm = scratch.gemm();
+        *scratch = FactorScratch::with_capacity(model, scratch.ld).with_gemm(gemm);
     }
     out.fill(0.0);
     let mut acc = ChunkSums::default();
@@ -227,11 +274,34 @@ fn add_chunk(
                 &mut scratch.fims,
                 ld,
             );
-            // S^T as an N_v x l view of the l x N_v column-major samples; U as l x 21.
-            let st = DMatrixView::from_slice_with_strides(&scratch.samples, n, l, ld, 1);
-            let u = DMatrixView::from_slice_with_strides(&scratch.fims, l, SYM6_LEN, 1, ld);
-            let beta = if acc.gemm { 1.0 } else { 0.0 };
-            scratch.product.gemm(1.0, &st, &u, beta);
+            match &mut scratch.f32_gemm {
+                None => {
+                    // S^T as an N_v x l view of the l x N_v column-major samples; U as l x 21.
+                    let st = DMatrixView::from_slice_with_strides(&scratch.samples, n, l, ld, 1);
+                    let u = DMatrixView::from_slice_with_strides(&scratch.fims, l, SYM6_LEN, 1, ld);
+                    let beta = if acc.gemm { 1.0 } else { 0.0 };
+                    scratch.product.gemm(1.0, &st, &u, beta);
+                }
+                Some(g) => {
+                    for (d, v) in g.samples.iter_mut().zip(&scratch.samples) {
+                        *d = *v as f32;
+                    }
+                    for (d, v) in g.fims.iter_mut().zip(&scratch.fims) {
+                        *d = *v as f32;
+                    }
+                    let st = DMatrixView::from_slice_with_strides(&g.samples, n, l, ld, 1);
+                    let u = DMatrixView::from_slice_with_strides(&g.fims, l, SYM6_LEN, 1, ld);
+                    g.product.gemm(1.0, &st, &u, 0.0);
+                    // The chunks are summed in f64.
+                    for (d, v) in scratch.product.iter_mut().zip(g.product.iter()) {
+                        *d = if acc.gemm {
+                            *d + f64::from(*v)
+                        } else {
+                            f64::from(*v)
+                        };
+                    }
+                }
+            }
             acc.gemm = true;
         }
         FactorKind::Trace => {

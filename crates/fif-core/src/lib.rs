@@ -77,7 +77,7 @@ pub mod visibility;
 pub use camera::PinholeCamera;
 pub use direct_map::DirectMap;
 pub use error::FifError;
-pub use factor::FactorKind;
+pub use factor::{FactorKind, GemmPrecision};
 pub use field::{Field, Lattice, QueryAt};
 pub use information_map::{FimWithGradient, InformationMap};
 pub use metric::{Metric, MetricValue};

@@ -38,6 +38,8 @@ pub enum ObjectiveMap<P> {
     PointCloud(Box<P>),
     /// A field, queried trilinearly.
     Field(Box<Field>),
+    /// A field with f32 factors (half the memory), queried trilinearly (accumulated in f64).
+    FieldF32(Box<Field<f32>>),
 }
 
 /// A map, the metric the planner thresholds, and the threshold `eps_FIM` on the planners' scale.
@@ -76,6 +78,7 @@ impl<P: InformationMap> InformationObjective<P> {
             ObjectiveMap::None => return Ok(f64::INFINITY),
             ObjectiveMap::PointCloud(pc) => metric.eval(pc.as_ref(), camera)?,
             ObjectiveMap::Field(f) => metric.eval(&f.at(QueryAt::Trilinear), camera)?,
+            ObjectiveMap::FieldF32(f) => metric.eval(&f.at(QueryAt::Trilinear), camera)?,
         };
         Ok(planning_scale(metric, raw))
     }
@@ -96,6 +99,9 @@ impl<P: InformationMap> InformationObjective<P> {
             ObjectiveMap::None => return Ok(zero),
             ObjectiveMap::PointCloud(pc) => metric.eval_with_gradient(pc.as_ref(), camera)?,
             ObjectiveMap::Field(f) => {
+                metric.eval_with_gradient(&f.at(QueryAt::Trilinear), camera)?
+            }
+            ObjectiveMap::FieldF32(f) => {
                 metric.eval_with_gradient(&f.at(QueryAt::Trilinear), camera)?
             }
         };

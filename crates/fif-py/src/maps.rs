@@ -374,6 +374,7 @@ impl Field {
             sigma: Some(sigma),
             progress: progress.then_some(&report as &(dyn Fn(usize, usize) + Sync)),
             memory_budget,
+            ..BuildOptions::default()
         };
         let inner = py
             .detach(|| {

@@ -129,14 +129,6 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The colour bar: a vertical gradient over the scale with its ticks and label.
-fn draw_colour_bar<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    scene: &BlockScene,
-) -> std::result::Result<(), String> {
-    crate::colour_bar::draw(area, scene.value_range, &scene.value_label, 40, 50)
-}
-
 /// The legend strip: landmarks, path, camera, obstacles, unevaluated cells.
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -202,7 +194,7 @@ fn draw_sequence<DB: DrawingBackend>(
     for (panel, frame) in grid.split_evenly((rows, columns.max(1))).iter().zip(frames) {
         draw_panel(panel, scene, frame)?;
     }
-    draw_colour_bar(&bar, scene)?;
+    crate::colour_bar::draw(&bar, scene.value_range, &scene.value_label, 40, 50)?;
     draw_legend(&legend)?;
     root.present().map_err(s)
 }

@@ -85,6 +85,12 @@ pub trait Experiment: Sized {
     fn setup_at(config: &Self::Config, _layout: &Layout) -> Result<Self::Setup> {
         Self::setup(config)
     }
+    /// The shared set-up of a run under `layout`, told whether it is a quick run (for set-ups
+    /// that load other experiments' configs with their quick overlays). Defaults to
+    /// [`Experiment::setup_at`].
+    fn setup_in(config: &Self::Config, layout: &Layout, _quick: bool) -> Result<Self::Setup> {
+        Self::setup_at(config, layout)
+    }
     /// Runs one case.
     fn run(case: &Self::Case, ctx: &Ctx<'_, Self>) -> Result<Vec<Self::Row>>;
     /// The tables made from all rows (in case order), written to the results folder.
@@ -154,7 +160,9 @@ impl<'a, E: Experiment> Ctx<'a, E> {
     /// The shared set-up (made by [`Experiment::setup`] on the first call).
     pub fn setup(&self) -> Result<&E::Setup> {
         self.setup
-            .get_or_init(|| E::setup_at(self.config, self.layout).map_err(|e| e.to_string()))
+            .get_or_init(|| {
+                E::setup_in(self.config, self.layout, self.quick).map_err(|e| e.to_string())
+            })
             .as_ref()
             .map_err(|e| HarnessError::Experiment(e.clone()))
     }

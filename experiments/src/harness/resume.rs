@@ -46,6 +46,10 @@ struct Marker<R> {
     key: String,
     /// Seconds the case took to compute (so a resumed run still reports the data's cost).
     seconds: f64,
+    /// Where a marker taken over from another config came from ([`adopt`]); None when the
+    /// case was computed under this key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    adopted: Option<String>,
     rows: Vec<R>,
 }
 
@@ -56,6 +60,8 @@ pub struct Stored<R> {
     pub rows: Vec<R>,
     /// Compute time of the case (s).
     pub seconds: f64,
+    /// Set when the marker was adopted from another config ([`adopt`]): which.
+    pub adopted: Option<String>,
 }
 
 /// A file-name form of a case id: ASCII letters, digits, `.`, `_` and `-` kept, the rest `_`.
@@ -85,7 +91,53 @@ pub fn load<R: DeserializeOwned>(dir: &Path, case_id: &str, key: &str) -> Option
     (m.key == key).then_some(Stored {
         rows: m.rows,
         seconds: m.seconds,
+        adopted: m.adopted,
     })
+}
+
+/// What [`adopt`] did with one case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Adoption {
+    /// A marker under the current key exists: nothing to do.
+    Current,
+    /// The marker under the old key now holds the current key (its rows and seconds kept).
+    Adopted,
+    /// No marker under either key: the case will run.
+    Missing,
+}
+
+/// Takes the marker of `case_id` stored under `old_key` (a run of another config) as the
+/// result of the current config's `new_key`, recording `note` (which config it came from).
+///
+/// For a config change that the caller knows does not touch this case (which conditions run
+/// in the same invocation, a stride of another planner): the harness cannot tell, so this runs
+/// only on request (`--adopt-config`), and the marker and `run.json` say it happened.
+pub fn adopt(
+    dir: &Path,
+    case_id: &str,
+    old_key: &str,
+    new_key: &str,
+    note: &str,
+) -> Result<Adoption> {
+    let path = marker_path(dir, case_id);
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(Adoption::Missing);
+    };
+    let Ok(mut m) = toml::from_str::<Marker<toml::Value>>(&text) else {
+        return Ok(Adoption::Missing);
+    };
+    if m.key == new_key {
+        return Ok(Adoption::Current);
+    }
+    if m.key != old_key {
+        return Ok(Adoption::Missing);
+    }
+    m.key = new_key.to_string();
+    m.adopted = Some(note.to_string());
+    let text =
+        toml::to_string(&m).map_err(|e| HarnessError::Table(format!("{}: {e}", path.display())))?;
+    fif_core::io::write_atomic(&path, text.as_bytes()).map_err(|e| io_error(&path, e))?;
+    Ok(Adoption::Adopted)
 }
 
 /// Stores `rows` (computed in `seconds`) under `key` for `case_id`, atomically.
@@ -101,6 +153,7 @@ pub fn store<R: Serialize + Clone>(
     let text = toml::to_string(&Marker {
         key: key.to_string(),
         seconds,
+        adopted: None,
         rows: rows.to_vec(),
     })
     .map_err(|e| HarnessError::Table(format!("{}: {e}", path.display())))?;
@@ -161,6 +214,47 @@ mod tests {
         assert_eq!(back[1..], rows[1..]);
         assert!(load::<Row>(dir.path(), "G-I-70", "k2").is_none());
         assert!(load::<Row>(dir.path(), "G-I-30", "k1").is_none());
+    }
+
+    #[test]
+    fn an_adopted_marker_keeps_its_rows_under_the_new_key_and_says_so() {
+        let dir = crate::testdir::TestDir::new("resume-adopt");
+        let rows = vec![Row {
+            map: "a".into(),
+            value: f64::NAN,
+        }];
+        store(dir.path(), "c", "old", 2.5, &rows).unwrap();
+        assert_eq!(
+            adopt(dir.path(), "c", "other", "new", "n").unwrap(),
+            Adoption::Missing
+        );
+        assert!(load::<Row>(dir.path(), "c", "new").is_none());
+        assert_eq!(
+            adopt(dir.path(), "c", "old", "new", "from x.toml").unwrap(),
+            Adoption::Adopted
+        );
+        let back: Stored<Row> = load(dir.path(), "c", "new").unwrap();
+        assert_eq!(
+            (back.seconds, back.adopted.as_deref()),
+            (2.5, Some("from x.toml"))
+        );
+        assert!(back.rows[0].value.is_nan() && back.rows[0].map == "a");
+        assert!(load::<Row>(dir.path(), "c", "old").is_none());
+        assert_eq!(
+            adopt(dir.path(), "c", "old", "new", "again").unwrap(),
+            Adoption::Current
+        );
+        assert_eq!(
+            adopt(dir.path(), "d", "old", "new", "n").unwrap(),
+            Adoption::Missing
+        );
+        store(dir.path(), "c", "new", 1.0, &rows).unwrap();
+        assert!(
+            load::<Row>(dir.path(), "c", "new")
+                .unwrap()
+                .adopted
+                .is_none()
+        );
     }
 
     #[test]

@@ -47,23 +47,64 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         }
     }
     let shard = args.shard.unwrap_or(Shard::ALL);
-    if args.workers > 1 {
-        super::workers::run_workers(E::NAME, shard, usize::from(args.workers))?;
-    }
     let chosen: Vec<usize> = (0..cases.len())
         .filter(|&k| {
             shard.takes(k) && (args.only.is_empty() || args.only.iter().any(|o| picks(o, &ids[k])))
         })
         .collect();
     let state = layout.state(E::NAME);
-    let bar = crate::progress(chosen.len(), E::NAME);
-    let one = |k: usize| -> Result<(Vec<E::Row>, f64, bool)> {
-        let key = resume::case_key(
-            &resume::with_inputs(&loaded.toml, &E::case_inputs(&cases[k], &layout)),
+    // The key names the inputs by their paths under the run's output root.
+    let key_in = |toml: &str, k: usize, layout: &Layout| {
+        resume::case_key(
+            &resume::with_inputs(toml, &E::case_inputs(&cases[k], layout)),
             &cases[k],
-        )?;
+        )
+    };
+    let key_of = |toml: &str, k: usize| key_in(toml, k, &layout);
+    if let Some(old) = &args.adopt_config {
+        let before = config::load::<toml::Table>(old, args.quick, &args.adopt_set)?;
+        let old_layout = args
+            .adopt_out
+            .as_deref()
+            .map_or(layout.clone(), Layout::under);
+        let note = std::iter::once(old.display().to_string())
+            .chain(args.adopt_set.iter().map(|s| format!("--set {s}")))
+            .chain(
+                args.adopt_out
+                    .iter()
+                    .map(|o| format!("--out {}", o.display())),
+            )
+            .collect::<Vec<_>>()
+            .join(" ");
+        let mut counts = [0usize; 3];
+        for &k in &chosen {
+            let a = resume::adopt(
+                &state,
+                &ids[k],
+                &key_in(&before.toml, k, &old_layout)?,
+                &key_of(&loaded.toml, k)?,
+                &note,
+            )?;
+            counts[a as usize] += 1;
+        }
+        println!(
+            "{}: of {} chosen cases, {} adopted from {note}, {} already current, {} without a marker of either config",
+            E::NAME,
+            chosen.len(),
+            counts[resume::Adoption::Adopted as usize],
+            counts[resume::Adoption::Current as usize],
+            counts[resume::Adoption::Missing as usize]
+        );
+        return Ok(());
+    }
+    if args.workers > 1 {
+        super::workers::run_workers(E::NAME, shard, usize::from(args.workers))?;
+    }
+    let bar = crate::progress(chosen.len(), E::NAME);
+    let one = |k: usize| -> Result<(Vec<E::Row>, f64, bool, bool)> {
+        let key = key_of(&loaded.toml, k)?;
         let out = match resume::load::<E::Row>(&state, &ids[k], &key) {
-            Some(stored) => (stored.rows, stored.seconds, true),
+            Some(stored) => (stored.rows, stored.seconds, true, stored.adopted.is_some()),
             None => {
                 let t = Instant::now();
                 let rows = E::run(&cases[k], &ctx).map_err(|e| HarnessError::Case {
@@ -72,19 +113,20 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
                 })?;
                 let seconds = t.elapsed().as_secs_f64();
                 resume::store(&state, &ids[k], &key, seconds, &rows)?;
-                (rows, seconds, false)
+                (rows, seconds, false, false)
             }
         };
         bar.inc(1);
         Ok(out)
     };
-    let results: Vec<(Vec<E::Row>, f64, bool)> = if E::PARALLEL {
+    let results: Vec<(Vec<E::Row>, f64, bool, bool)> = if E::PARALLEL {
         run_parallel(&chosen, &one)?
     } else {
         chosen.iter().map(|&k| one(k)).collect::<Result<_>>()?
     };
     bar.finish_and_clear();
     let resumed = results.iter().filter(|r| r.2).count();
+    let adopted = results.iter().filter(|r| r.3).count();
     let compute_s: f64 = results.iter().map(|r| r.1).sum();
     if !shard.is_all() || !args.only.is_empty() {
         println!(
@@ -103,6 +145,7 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         overlay: loaded.overlay.map(|p| p.display().to_string()),
         cases: cases.len(),
         resumed,
+        adopted,
         compute_s,
     };
     provenance.write(info, E::NAME, &layout, started)
@@ -211,6 +254,8 @@ struct Provenance {
     overlay: Option<String>,
     cases: usize,
     resumed: usize,
+    /// Of the resumed cases, those whose markers were adopted from another config.
+    adopted: usize,
     compute_s: f64,
 }
 
@@ -230,6 +275,7 @@ impl Provenance {
             o.insert("quick_overlay".into(), self.overlay.into());
             o.insert("cases".into(), self.cases.into());
             o.insert("cases_resumed".into(), self.resumed.into());
+            o.insert("cases_adopted".into(), self.adopted.into());
             o.insert("compute_s".into(), self.compute_s.into());
         }
         let path = layout.results(name).join("run.json");
@@ -361,11 +407,56 @@ mod tests {
             set: vec![],
             shard,
             workers: 1,
+            adopt_config: None,
+            adopt_set: vec![],
+            adopt_out: None,
         };
         run::<Toy>(&args).unwrap();
         let info = dir.path().join("out/results/toy/run.json");
         serde_json::from_str(&std::fs::read_to_string(info).unwrap_or_default())
             .unwrap_or(serde_json::Value::Null)
+    }
+
+    #[test]
+    fn adopted_markers_resume_under_the_new_config_and_run_json_counts_them() {
+        let dir = TestDir::new("runner-adopt");
+        let old = dir.path().join("old.toml");
+        std::fs::write(&old, "cases = 3\nscale = 1.0\n").unwrap();
+        run_toy(&dir, "cases = 3\nscale = 1.0\n", None);
+        let path = dir.path().join("toy.toml");
+        std::fs::write(&path, "cases = 3\nscale = 2.0\n").unwrap();
+        let adopt = |only: Vec<String>| {
+            let args = Args {
+                config: Some(path.clone()),
+                quick: false,
+                out: Some(dir.path().join("out")),
+                only,
+                set: vec![],
+                shard: None,
+                workers: 1,
+                adopt_config: Some(old.clone()),
+                adopt_set: vec!["cases=3".into()],
+                adopt_out: None,
+            };
+            run::<Toy>(&args).unwrap();
+        };
+        // Only c0 and c2 are declared untouched by the change; c1 runs again.
+        adopt(vec!["c0".into(), "c2".into()]);
+        let info = run_toy(&dir, "cases = 3\nscale = 2.0\n", None);
+        assert_eq!(
+            (
+                info["cases_resumed"].as_u64(),
+                info["cases_adopted"].as_u64()
+            ),
+            (Some(2), Some(2))
+        );
+        let csv = std::fs::read_to_string(dir.path().join("out/results/toy/summary.csv")).unwrap();
+        // c2 keeps the old config's row (2 x 1.0); c1 (NaN either way) was recomputed.
+        assert!(csv.contains("2,2.0") && !csv.contains("2,4.0"), "{csv}");
+        // A second adoption finds the markers current and changes nothing.
+        adopt(vec![]);
+        let again = run_toy(&dir, "cases = 3\nscale = 2.0\n", None);
+        assert_eq!(again["cases_adopted"].as_u64(), Some(2));
     }
 
     #[test]

@@ -21,6 +21,7 @@ pub const SECTIONS: &[Section] = &[
     crate::accuracy::claims::section,
     crate::timing::claims::section,
     crate::scaling::claims::section,
+    crate::precision::claims::section,
     crate::optimal_views::claims::section,
     crate::smoothness::claims::section,
     gp::section,
@@ -44,7 +45,7 @@ pub fn run_line(dir: &Path, exp: &str) -> String {
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
     {
         Some(v) => format!(
-            "_Run: git {}, {}, {:.0} s{}._",
+            "_Run: git {}, {}, {:.0} s{}{}._",
             v["git_revision"]
                 .as_str()
                 .unwrap_or("?")
@@ -60,6 +61,14 @@ pub fn run_line(dir: &Path, exp: &str) -> String {
                 ", QUICK run (CI settings: fewer poses and maps)"
             } else {
                 ""
+            },
+            match v["cases_adopted"].as_u64() {
+                Some(n) if n > 0 => format!(
+                    "; {n} of {} cases adopted from an earlier run of a config that differs only \
+                     where they do not read it (their markers name it; the seconds are theirs)",
+                    v["cases"].as_u64().unwrap_or(0)
+                ),
+                _ => String::new(),
             }
         ),
         None => String::new(),

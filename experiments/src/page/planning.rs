@@ -101,8 +101,9 @@ pub fn section(dir: &Path) -> Result<String, String> {
         );
         return Ok(s);
     };
+    // The paper-like condition first (the paper's protocol), then the others by name.
     let mut conds: Vec<String> = runs.iter().map(|r| r.condition.clone()).collect();
-    conds.sort();
+    conds.sort_by_key(|c| (c != "paper-like", c.clone()));
     conds.dedup();
     for cond in &conds {
         let _ = writeln!(s, "### Condition `{cond}`\n");

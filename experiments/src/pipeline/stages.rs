@@ -148,6 +148,21 @@ fn planning_stages(quick: bool) -> Vec<Stage> {
             harness: true,
         });
     }
+    // The f32 path against f64: the paper's setting, then the planners' maps in f32 (reads the
+    // paper-like landmark set and the planners' configs; timed, so not beside another stage).
+    s.push(Stage {
+        name: "precision",
+        binary: "precision",
+        args: q(config_arg("precision")),
+        inputs: vec![
+            layout.landmark_set("paper-like", "r2-a20"),
+            PathBuf::from("experiments/config/precision.quick.toml"),
+            PathBuf::from("experiments/config/rrt.toml"),
+            PathBuf::from("experiments/config/trajopt.toml"),
+        ],
+        always: false,
+        harness: true,
+    });
     s.push(Stage {
         name: "plan_eval",
         binary: "plan_eval",

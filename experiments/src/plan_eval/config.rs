@@ -19,6 +19,10 @@ pub struct Config {
     pub trajopt_stride: usize,
     /// Of a trajectory of a random pair (5: every 0.5 s, 21 views).
     pub random_stride: usize,
+    /// `trajopt_stride` of a condition that is localized more sparsely to fit the time
+    /// budget (condition name -> stride); the others use `trajopt_stride`.
+    #[serde(default)]
+    pub trajopt_stride_of: std::collections::BTreeMap<String, usize>,
     /// The authors' failure rule: a registered view further than this is a failure (m).
     pub max_position_m: f64,
     /// ... or rotated further than this (deg).

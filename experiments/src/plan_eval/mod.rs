@@ -92,7 +92,11 @@ fn planner_cases(config: &Config, layout: &Layout, planner: &str) -> Result<Vec<
         let stride = match (planner, kinds.as_ref().map(|k| k[i].as_str())) {
             ("rrt", _) => config.rrt_stride,
             (_, Some("random")) => config.random_stride,
-            _ => config.trajopt_stride,
+            _ => config
+                .trajopt_stride_of
+                .get(&key.condition)
+                .copied()
+                .unwrap_or(config.trajopt_stride),
         };
         cases.push(Case {
             key,

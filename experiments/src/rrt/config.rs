@@ -45,6 +45,10 @@ pub struct ConditionSettings {
     pub bounds_max: [f64; 3],
     /// The start/goal configurations.
     pub configurations: Vec<StartGoal>,
+    /// This condition's sampler seeds, in place of the top-level `seeds` (a condition run with
+    /// fewer repetitions to fit the time budget says so here).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<Vec<u64>>,
 }
 
 /// The config.
@@ -55,7 +59,8 @@ pub struct Config {
     pub worlds: WorldSource,
     /// Map variants (labels of `MapVariant::PAPER`).
     pub maps: Vec<String>,
-    /// Seeds of the sampler: one run per seed and (condition, configuration, landmarks, map).
+    /// Seeds of the sampler: one run per seed and (condition, configuration, landmarks, map),
+    /// unless the condition names its own.
     pub seeds: Vec<u64>,
     /// Camera centre ahead of the body origin along body x (m; original 0.3).
     pub camera_offset_m: f64,
@@ -111,6 +116,9 @@ impl Config {
             if c.configurations.is_empty() {
                 return bad(format!("condition.{name}: no configurations"));
             }
+            if c.seeds.as_ref().is_some_and(Vec::is_empty) {
+                return bad(format!("condition.{name}.seeds must not be empty"));
+            }
             self.rrt_for(name, 0)?
                 .validate()
                 .map_err(|e| HarnessError::Experiment(format!("condition.{name}: {e}")))?;
@@ -121,6 +129,15 @@ impl Config {
     /// The condition's settings.
     pub fn settings(&self, condition: &str) -> Result<&ConditionSettings> {
         settings_of(&self.condition, condition)
+    }
+
+    /// The sampler seeds of `condition`: its own, else the top-level ones.
+    pub fn seeds_of(&self, condition: &str) -> Result<&[u64]> {
+        Ok(self
+            .settings(condition)?
+            .seeds
+            .as_deref()
+            .unwrap_or(&self.seeds))
     }
 
     /// The RRT* parameters of a run in `condition` with `seed`.

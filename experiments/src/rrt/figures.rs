@@ -151,9 +151,18 @@ fn final_paths(
     );
     for v in variants {
         let p = read_xy(&ctx.layout.run_dir(&key(v)), "body_path");
-        if !p.is_empty() {
-            view.paths.push((v.label(), p));
-        }
+        // A variant without a path stays in the legend (the paper's X); one whose path equals
+        // an earlier variant's is named so (it is drawn under the later one).
+        let label = match view.paths.iter().find(|(_, q)| !p.is_empty() && *q == p) {
+            _ if p.is_empty() => format!("{}: X, no path", v.label()),
+            Some((other, _)) => format!(
+                "{} (= {})",
+                v.label(),
+                other.split(" (=").next().unwrap_or(other)
+            ),
+            None => v.label(),
+        };
+        view.paths.push((label, p));
     }
     view.markers = start_goal_markers(ctx, &k0)?;
     top_view(&ctx.layout.figure(&stem("rrt_final_paths", cond)), &view).map_err(fe)?;
@@ -229,11 +238,18 @@ fn paths_over_landmarks(
     );
     for sg in &settings.configurations {
         let (s0, g0) = sg.states();
-        view.markers
-            .push((format!("{} start", sg.name), [s0.position.x, s0.position.y]));
-        view.markers
-            .push((format!("{} goal", sg.name), [g0.position.x, g0.position.y]));
-        for label in ["GP-det", "No Info"] {
+        merge_marker(
+            &mut view.markers,
+            &format!("{} start", sg.name),
+            [s0.position.x, s0.position.y],
+        );
+        merge_marker(
+            &mut view.markers,
+            &format!("{} goal", sg.name),
+            [g0.position.x, g0.position.y],
+        );
+        // No Info first, GP-det over it; a GP-det path equal to No Info's is named so.
+        for label in ["No Info", "GP-det"] {
             let Some(v) = variants.iter().find(|v| v.label() == label) else {
                 continue;
             };
@@ -249,11 +265,32 @@ fn paths_over_landmarks(
                 });
             }
             if !p.is_empty() {
-                view.paths.push((format!("{label} ({})", sg.name), p));
+                let same = view
+                    .paths
+                    .last()
+                    .is_some_and(|(n, q)| *q == p && n.ends_with(&format!("({})", sg.name)));
+                let name = match same {
+                    true => format!("{label} ({}, = No Info)", sg.name),
+                    false => format!("{label} ({})", sg.name),
+                };
+                view.paths.push((name, p));
             }
         }
     }
     let name = format!("rrt_{}_top", wm.world.name.replace('-', "_"));
     top_view(&ctx.layout.figure(&stem(&name, cond)), &view).map_err(fe)?;
     Ok(())
+}
+
+/// Adds a labelled marker, or joins its name to a marker within 3 m (labels of nearby starts and
+/// goals would overlap).
+fn merge_marker(markers: &mut Vec<(String, [f64; 2])>, name: &str, at: [f64; 2]) {
+    let near = |p: &[f64; 2]| ((p[0] - at[0]).powi(2) + (p[1] - at[1]).powi(2)).sqrt() < 3.0;
+    match markers.iter_mut().find(|(_, p)| near(p)) {
+        Some((n, _)) => {
+            n.push_str(" / ");
+            n.push_str(name);
+        }
+        None => markers.push((name.to_string(), at)),
+    }
 }

@@ -75,7 +75,9 @@ impl Experiment for Rrt {
                 .map(|c| c.name.clone())
                 .collect())
         };
-        let seeds: Vec<Option<u64>> = config.seeds.iter().copied().map(Some).collect();
+        let seeds = |cond: &str| -> Result<Vec<Option<u64>>> {
+            Ok(config.seeds_of(cond)?.iter().copied().map(Some).collect())
+        };
         run_keys(Self::NAME, &config.worlds, &config.maps, &configs, &seeds)
     }
 

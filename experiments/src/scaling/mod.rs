@@ -12,7 +12,7 @@ pub mod claims;
 mod config;
 mod figures;
 mod markdown;
-mod queries;
+pub mod queries;
 mod run;
 pub mod tables;
 

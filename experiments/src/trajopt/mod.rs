@@ -68,7 +68,9 @@ impl Experiment for TrajOpt {
                 .map(|c| c.name)
                 .collect())
         };
-        run_keys(Self::NAME, &config.worlds, &config.maps, &configs, &[None])
+        run_keys(Self::NAME, &config.worlds, &config.maps, &configs, &|_| {
+            Ok(vec![None])
+        })
     }
 
     fn case_inputs(key: &RunKey, layout: &Layout) -> Vec<std::path::PathBuf> {

@@ -109,7 +109,8 @@ pub fn configurations(config: &Config, cond: &str) -> Result<Vec<StartGoal>> {
     Ok(all)
 }
 
-fn mount(config: &Config) -> CameraMount {
+/// The camera mount of the experiment.
+pub fn mount(config: &Config) -> CameraMount {
     CameraMount {
         t_bc: Vector3::new(config.camera_offset_m, 0.0, 0.0),
         ..CameraMount::default()

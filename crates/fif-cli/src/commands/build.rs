@@ -35,6 +35,10 @@ pub struct BuildArgs {
     /// Store factors in f32 (half the memory).
     #[arg(long)]
     pub f32: bool,
+    /// With `--f32`: also multiply the build's GEMM in f32 (sums and queries stay f64; the
+    /// `precision` experiment measures what it costs in accuracy).
+    #[arg(long, requires = "f32")]
+    pub f32_gemm: bool,
     #[command(flatten)]
     pub range: RangeArgs,
 }
@@ -51,6 +55,8 @@ pub struct BuildPlan<'a> {
     pub sigma: f64,
     /// f32 storage.
     pub f32: bool,
+    /// f32 GEMM (with f32 storage).
+    pub f32_gemm: bool,
 }
 
 /// Builds a field of either precision with a progress bar, within `ctx`'s memory budget.
@@ -72,6 +78,11 @@ pub fn build_field(
         sigma: Some(plan.sigma),
         progress: Some(&cb),
         memory_budget: Some(ctx.budget),
+        gemm: if plan.f32_gemm {
+            fif_core::GemmPrecision::F32
+        } else {
+            fif_core::GemmPrecision::F64
+        },
     };
     let (l, lm) = (plan.lattice, landmarks);
     let field = if plan.f32 {
@@ -107,6 +118,7 @@ pub fn run(a: BuildArgs, ctx: Ctx) -> CliResult<()> {
         lattice,
         sigma: a.sigma,
         f32: a.f32,
+        f32_gemm: a.f32_gemm,
     };
     let field = build_field(&plan, &landmarks, &*selector, ctx)?;
     let secs = t0.elapsed().as_secs_f64();

@@ -82,6 +82,7 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
         lattice,
         sigma: 1.0,
         f32: false,
+        f32_gemm: false,
     };
     let AnyField::F64(field) = build_field(&plan, &landmarks, &AllLandmarks, ctx)? else {
         return Err("the demo builds an f64 field".into());

@@ -254,6 +254,7 @@ pub fn run(a: EvalArgs, ctx: Ctx) -> CliResult<()> {
                 lattice,
                 sigma,
                 f32: false,
+                f32_gemm: false,
             };
             match build_field(&plan, &landmarks, &*selector, ctx)? {
                 AnyField::F64(f) => write_rows(&mut out, &f.at(qa), &poses)?,

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use super::{FactorScalar, Field, FieldProvenance, Lattice};
 use crate::Point3;
 use crate::error::{FifError, Result};
-use crate::factor::{FactorKind, FactorScratch, positional_factor};
+use crate::factor::{FactorKind, FactorScratch, GemmPrecision, positional_factor};
 use crate::limits::{check_bytes, check_landmarks, check_sigma, try_vec};
 use crate::predicate::LandmarkSelector;
 use crate::visibility::{VisibilityApprox, VisibilityModel};
@@ -22,6 +22,8 @@ pub struct BuildOptions<'a> {
     /// Largest factor storage (bytes) the build may allocate; `None`: no limit beyond what the
     /// allocator grants (an allocation failure is still an error, not an abort).
     pub memory_budget: Option<usize>,
+    /// Precision of the per-point GEMM (default f64; see [`GemmPrecision`]).
+    pub gemm: GemmPrecision,
 }
 
 /// The first non-finite factor of `data`, as an error naming its lattice point.
@@ -58,6 +60,7 @@ fn accumulate<S: FactorScalar, P: LandmarkSelector + ?Sized>(
     sign: f64,
     overwrite: bool,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+    gemm: GemmPrecision,
 ) {
     let stride = model.len() * kind.width();
     let inv_sigma2 = 1.0 / (sigma * sigma);
@@ -67,7 +70,7 @@ fn accumulate<S: FactorScalar, P: LandmarkSelector + ?Sized>(
     data.par_chunks_mut(stride).enumerate().for_each_init(
         || {
             (
-                FactorScratch::new(model, landmarks.len()),
+                FactorScratch::new(model, landmarks.len()).with_gemm(gemm),
                 vec![0.0; stride],
             )
         },
@@ -142,6 +145,7 @@ impl<S: FactorScalar> Field<S> {
             1.0,
             true,
             options.progress,
+            options.gemm,
         );
         check_finite(&lattice, stride, &data)?;
         Ok(Self {
@@ -176,6 +180,7 @@ impl<S: FactorScalar> Field<S> {
             1.0,
             false,
             None,
+            GemmPrecision::F64,
         );
         check_finite(&self.lattice, self.stride(), &self.data)?;
         self.provenance.net_landmarks += landmarks.len() as i64;
@@ -201,6 +206,7 @@ impl<S: FactorScalar> Field<S> {
             -1.0,
             false,
             None,
+            GemmPrecision::F64,
         );
         check_finite(&self.lattice, self.stride(), &self.data)?;
         self.provenance.net_landmarks -= landmarks.len() as i64;
