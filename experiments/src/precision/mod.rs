@@ -34,7 +34,7 @@ pub struct Case {
     pub part: String,
     /// The field (paper notation) or the planning variant.
     pub map: String,
-    /// Of [`config::PRECISIONS`] (`f32` for the planning part).
+    /// Of [`config::PRECISIONS`] (the planning part: each but `f64`).
     pub precision: String,
     /// Files the rows depend on besides this config (the planning part: the planners' configs
     /// and the landmark set), hashed into the resume key.
@@ -84,6 +84,9 @@ pub struct Row {
     pub ratio_diff_max: f64,
     /// Largest distance between the two optimised trajectories at the same time (m).
     pub max_position_diff_m: f64,
+    /// Largest distance between the f64 trajectory and the one optimised with the f64 map's
+    /// threshold moved by 1e-7 (relative): the optimiser's own sensitivity, for scale (m).
+    pub nudged_shift_m: f64,
     /// Relative difference of their final costs.
     pub cost_rel_diff: f64,
     /// L-BFGS iterations with the f64 map.
@@ -116,6 +119,7 @@ impl Row {
             ratio_diff_median: f64::NAN,
             ratio_diff_max: f64::NAN,
             max_position_diff_m: f64::NAN,
+            nudged_shift_m: f64::NAN,
             cost_rel_diff: f64::NAN,
             iterations_f64: 0,
             iterations_f32: 0,
@@ -150,13 +154,15 @@ impl Experiment for Precision {
                 });
             }
         }
-        for v in &config.planning.variants {
-            cases.push(Case {
-                part: "planning".into(),
-                map: v.clone(),
-                precision: "f32".into(),
-                inputs: planning::PlanSetup::inputs(config, layout),
-            });
+        for p in config.precisions.iter().filter(|p| *p != "f64") {
+            for v in &config.planning.variants {
+                cases.push(Case {
+                    part: "planning".into(),
+                    map: v.clone(),
+                    precision: p.clone(),
+                    inputs: planning::PlanSetup::inputs(config, layout),
+                });
+            }
         }
         Ok(cases)
     }
@@ -180,7 +186,7 @@ impl Experiment for Precision {
         let s = ctx.setup()?;
         match case.part.as_str() {
             "sim" => sim::run(&case.map, &case.precision, &s.sim),
-            _ => planning::run(&case.map, &s.planning),
+            _ => planning::run(&case.map, &case.precision, &s.planning),
         }
     }
 

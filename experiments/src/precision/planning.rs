@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use fif_core::field::BuildOptions;
+use fif_core::field::{BuildOptions, FactorScalar};
 use fif_core::{Field, GemmPrecision, Lattice, Metric};
 use fif_plan::objective::{InformationObjective, ObjectiveMap};
 use fif_plan::trajopt::{InfoTerm, optimize_trajectory};
@@ -124,15 +124,13 @@ fn resolve(p: &std::path::Path) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
 }
 
-/// The f32 field of `variant` (f32 GEMM, f32 storage) over the planners' lattice and selection.
-fn f32_field(
-    variant: &MapVariant,
-    s: &PlanSetup,
+/// The planners' lattice and the landmarks each of its points admits (computed once).
+fn selection<'a>(
+    s: &'a PlanSetup,
     world: &crate::planning::PlanningWorld,
-) -> Result<Field<f32>> {
+) -> Result<&'a (Lattice, LatticeSelection)> {
     let spec = &s.spec;
-    let (lattice, selection) = s
-        .selection
+    s.selection
         .get_or_init(|| {
             let lattice = Lattice::new(spec.region_min, spec.region_max, spec.resolution)
                 .map_err(|e| e.to_string())?;
@@ -143,16 +141,27 @@ fn f32_field(
             ))
         })
         .as_ref()
-        .map_err(err)?;
+        .map_err(err)
+}
+
+/// The field of `variant` in `S` with `gemm` over the planners' lattice and selection.
+fn build<S: FactorScalar>(
+    variant: &MapVariant,
+    s: &PlanSetup,
+    world: &crate::planning::PlanningWorld,
+    gemm: GemmPrecision,
+) -> Result<Field<S>> {
+    let spec = &s.spec;
+    let (lattice, selection) = selection(s, world)?;
     let model = variant_model(variant, spec)
         .map_err(err)?
         .ok_or_else(|| err(format!("{}: not a field", variant.label())))?;
     let kind = factor_kind(variant.metric().unwrap_or(Metric::Det));
     let options = BuildOptions {
-        gemm: GemmPrecision::F32,
+        gemm,
         ..BuildOptions::default()
     };
-    Ok(Field::<f32>::build(
+    Ok(Field::<S>::build(
         model,
         kind,
         *lattice,
@@ -171,36 +180,49 @@ fn with_f32(map: &PlanningMap, field: Field<f32>) -> Objective {
     )
 }
 
-/// The rows of `variant`: one for the RRT* validity, one per trajectory setting.
-pub fn run(variant_label: &str, s: &PlanSetup) -> Result<Vec<Row>> {
+/// The rows of `variant` in `precision` (`f32-storage` or `f32`): one for the RRT* validity,
+/// one per trajectory setting.
+pub fn run(variant_label: &str, precision: &str, s: &PlanSetup) -> Result<Vec<Row>> {
     let variant = MapVariant::parse(variant_label).map_err(err)?;
     let (cond, lm) = (&s.part.condition, &s.part.landmark_set);
     let rwm = s.rrt_worlds.get(cond, lm)?;
     let m64 = rwm.map(&variant)?;
+    let gemm = match precision {
+        "f32" => GemmPrecision::F32,
+        _ => GemmPrecision::F64,
+    };
+    // The selection is shared by every build: not part of the timed one.
+    selection(s, &rwm.world)?;
     let t = std::time::Instant::now();
-    let field = f32_field(&variant, s, &rwm.world)?;
+    let field = build::<f32>(&variant, s, &rwm.world, gemm)?;
     let build_s = t.elapsed().as_secs_f64();
     let bytes = field.factor_bytes() as f64;
-    let mut rows = vec![validity(
-        &variant,
-        s,
-        &rwm.world,
-        m64,
-        &with_f32(m64, field.clone()),
-    )?];
+    let o32 = with_f32(m64, field.clone());
+    let mut rows = vec![validity(&variant, precision, s, &rwm.world, m64, &o32)?];
     rows[0].build_s = build_s;
     rows[0].bytes = bytes;
     rows[0].reference_bytes = m64.bytes as f64;
     let twm = s.trajopt_worlds.get(cond, lm)?;
     let t64 = twm.map(&variant)?;
     let t32 = with_f32(t64, field);
-    rows.extend(trajectories(&variant, s, &twm.world, t64, &t32)?);
+    // The optimiser's own sensitivity: the f64 field with its threshold moved by 1e-7
+    // (relative), a change of the size of f32 rounding.
+    let f64_field = build::<f64>(&variant, s, &twm.world, GemmPrecision::F64)?;
+    let nudged = InformationObjective::new(
+        ObjectiveMap::Field(Box::new(f64_field)),
+        variant.metric(),
+        t64.objective.epsilon * (1.0 + 1e-7),
+    );
+    rows.extend(trajectories(
+        &variant, precision, s, &twm.world, t64, &t32, &nudged,
+    )?);
     Ok(rows)
 }
 
 /// RRT*'s information validity of both maps at uniform collision-free states.
 fn validity(
     variant: &MapVariant,
+    precision: &str,
     s: &PlanSetup,
     world: &crate::planning::PlanningWorld,
     m64: &PlanningMap,
@@ -230,7 +252,7 @@ fn validity(
         admitted += u64::from(a);
         diffs.push((o32.ratio(&camera) - m64.objective.ratio(&camera)).abs());
     }
-    let mut row = super::Row::new("rrt", &variant.label(), "f32");
+    let mut row = super::Row::new("rrt", &variant.label(), precision);
     row.setting = "uniform states".into();
     row.states = free;
     row.admitted_f64 = admitted;
@@ -242,10 +264,12 @@ fn validity(
 /// The paper's trajectory settings optimised with both maps.
 fn trajectories(
     variant: &MapVariant,
+    precision: &str,
     s: &PlanSetup,
     world: &crate::planning::PlanningWorld,
     t64: &PlanningMap,
     o32: &Objective,
+    nudged: &Objective,
 ) -> Result<Vec<Row>> {
     let cfg = &s.trajopt;
     let mount = trajopt::run::mount(cfg);
@@ -264,23 +288,26 @@ fn trajectories(
             )
             .map_err(|e| err(format!("{} / {}: {e}", variant.label(), sg.name)))
         };
-        let (a, b) = (solve(&t64.objective)?, solve(o32)?);
+        let (a, b, c) = (solve(&t64.objective)?, solve(o32)?, solve(nudged)?);
         let sa = a
             .trajectory
             .samples(cfg.output_dt, &mount, g)
             .map_err(err)?;
-        let sb = b
-            .trajectory
-            .samples(cfg.output_dt, &mount, g)
-            .map_err(err)?;
-        let dmax = sa
-            .iter()
-            .zip(&sb)
-            .map(|(x, y)| (x.position - y.position).norm())
-            .fold(0.0f64, f64::max);
-        let mut row = super::Row::new("trajopt", &variant.label(), "f32");
+        let shift = |x: &fif_plan::trajopt::TrajOptResult| -> Result<f64> {
+            let sx = x
+                .trajectory
+                .samples(cfg.output_dt, &mount, g)
+                .map_err(err)?;
+            Ok(sa
+                .iter()
+                .zip(&sx)
+                .map(|(p, q)| (p.position - q.position).norm())
+                .fold(0.0f64, f64::max))
+        };
+        let mut row = super::Row::new("trajopt", &variant.label(), precision);
         row.setting = sg.name.clone();
-        row.max_position_diff_m = dmax;
+        row.max_position_diff_m = shift(&b)?;
+        row.nudged_shift_m = shift(&c)?;
         row.cost_rel_diff =
             (b.final_cost.total - a.final_cost.total).abs() / a.final_cost.total.abs();
         row.iterations_f64 = a.iterations as u64;
