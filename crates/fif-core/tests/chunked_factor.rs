@@ -4,46 +4,19 @@
 //! equal to 1e-12 relative on the GEMM and trace paths (sums of chunk products).
 #![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
-use fif_core::factor::{FACTOR_CHUNK, FactorKind, FactorScratch, positional_factor};
+mod common;
+use common::max_rel;
+
+use fif_core::factor::{FACTOR_CHUNK, FactorKind, FactorScratch};
 use fif_core::visibility::QuadraticVisibility;
-use fif_core::{AllLandmarks, GpVisibility, Point3, Vector3, VisibilityApprox, VisibilityModel};
+use fif_core::{GemmPrecision, GpVisibility, Point3, VisibilityModel};
 
 fn landmarks(n: usize) -> Vec<Point3> {
-    (0..n)
-        .map(|i| {
-            let a = i as f64 * 0.7;
-            Point3::new(
-                3.0 * a.cos(),
-                2.0 * (1.3 * a).sin(),
-                1.0 + (i % 7) as f64 * 0.4,
-            )
-        })
-        .collect()
+    common::spiral_landmarks(n)
 }
 
 fn factor(model: &VisibilityModel, kind: FactorKind, lm: &[Point3], cap: usize) -> Vec<f64> {
-    let mut scratch = FactorScratch::with_capacity(model, cap);
-    let mut out = vec![0.0; model.len() * kind.width()];
-    let t = Vector3::new(0.1, -0.2, 0.05);
-    positional_factor(
-        model,
-        kind,
-        &t,
-        lm,
-        &AllLandmarks,
-        1.0,
-        &mut scratch,
-        &mut out,
-    );
-    out
-}
-
-fn max_rel(a: &[f64], b: &[f64]) -> f64 {
-    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
+    common::factor_at(model, kind, lm, cap, GemmPrecision::F64)
 }
 
 #[test]

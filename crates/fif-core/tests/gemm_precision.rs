@@ -4,6 +4,8 @@
 //! with it stores what its factors say.
 #![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
+mod common;
+
 use fif_core::factor::{FactorKind, FactorScratch, positional_factor};
 use fif_core::field::BuildOptions;
 use fif_core::visibility::QuadraticVisibility;
@@ -12,18 +14,7 @@ use fif_core::{
     VisibilityApprox, VisibilityModel,
 };
 
-fn landmarks(n: usize) -> Vec<Point3> {
-    (0..n)
-        .map(|i| {
-            let a = i as f64 * 0.7;
-            Point3::new(
-                3.0 * a.cos(),
-                2.0 * (1.3 * a).sin(),
-                1.0 + (i % 7) as f64 * 0.4,
-            )
-        })
-        .collect()
-}
+use common::{max_rel, spiral_landmarks as landmarks};
 
 fn factor(
     model: &VisibilityModel,
@@ -32,29 +23,7 @@ fn factor(
     cap: usize,
     g: GemmPrecision,
 ) -> Vec<f64> {
-    let mut scratch = FactorScratch::with_capacity(model, cap).with_gemm(g);
-    let mut out = vec![0.0; model.len() * kind.width()];
-    let t = Vector3::new(0.1, -0.2, 0.05);
-    positional_factor(
-        model,
-        kind,
-        &t,
-        lm,
-        &AllLandmarks,
-        1.0,
-        &mut scratch,
-        &mut out,
-    );
-    out
-}
-
-/// Largest difference over the largest magnitude.
-fn max_rel(a: &[f64], b: &[f64]) -> f64 {
-    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
+    common::factor_at(model, kind, lm, cap, g)
 }
 
 #[test]

@@ -55,3 +55,52 @@ pub fn random_pose(r: &mut StdRng, lo: [f64; 3], hi: [f64; 3]) -> Pose {
 pub fn rel(a: &fif_core::Matrix6, b: &fif_core::Matrix6) -> f64 {
     (a - b).norm() / b.norm()
 }
+
+/// `n` landmarks on a deterministic spiral in front of the origin (z in [1, 3.4]).
+pub fn spiral_landmarks(n: usize) -> Vec<Point3> {
+    (0..n)
+        .map(|i| {
+            let a = i as f64 * 0.7;
+            Point3::new(
+                3.0 * a.cos(),
+                2.0 * (1.3 * a).sin(),
+                1.0 + (i % 7) as f64 * 0.4,
+            )
+        })
+        .collect()
+}
+
+/// The positional factor of `kind` at (0.1, -0.2, 0.05) over `lm`, in chunks of `cap` landmarks,
+/// with the build's GEMM in `gemm`.
+pub fn factor_at(
+    model: &fif_core::VisibilityModel,
+    kind: fif_core::FactorKind,
+    lm: &[Point3],
+    cap: usize,
+    gemm: fif_core::GemmPrecision,
+) -> Vec<f64> {
+    use fif_core::VisibilityApprox;
+    let mut scratch = fif_core::factor::FactorScratch::with_capacity(model, cap).with_gemm(gemm);
+    let mut out = vec![0.0; model.len() * kind.width()];
+    let t = Vector3::new(0.1, -0.2, 0.05);
+    fif_core::factor::positional_factor(
+        model,
+        kind,
+        &t,
+        lm,
+        &fif_core::AllLandmarks,
+        1.0,
+        &mut scratch,
+        &mut out,
+    );
+    out
+}
+
+/// Largest difference over the largest magnitude of `a`.
+pub fn max_rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
