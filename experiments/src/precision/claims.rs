@@ -144,7 +144,9 @@ pub fn section(dir: &Path) -> Result<String, String> {
         "Each field of the paper's setting (1000 landmarks, 3249 lattice points, the accuracy \
          experiment's poses) built and stored in f64, built in f64 and stored in f32 \
          (`f32-storage`), and built with an f32 GEMM and stored in f32 (`f32`; chunk sums, the \
-         GP's K^-1 and every query accumulate in f64). Builds on one thread (median); queries \
+         GP's K^-1 and every query accumulate in f64). The quadratic fields (10 components, \
+         accumulated as outer products) and the trace fields have no GEMM, so for them `f32` \
+         builds exactly what `f32-storage` does. Builds on one thread (median); queries \
          trilinear, one call per pose (median us); errors against the f64 field.\n\n\
          | field | precision | build s | vs f64 | MB | metric | query us | vs f64 | FIM err median / max | metric err median / max |\n\
          |---|---|---|---|---|---|---|---|---|---|\n",
