@@ -118,6 +118,12 @@ fn draw_panel<DB: DrawingBackend>(
     panel: &LogLogPanel,
 ) -> std::result::Result<(), String> {
     let ((x0, x1), (y0, y1)) = log_bounds(panel);
+    // The marked x's label goes with the axis description: inside the plot it would sit on
+    // whichever series passes there.
+    let x_desc = match &panel.mark {
+        Some((_, label)) => format!("{} (dashed: {label})", panel.x_label),
+        None => panel.x_label.clone(),
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 17))
         .margin(10)
@@ -127,7 +133,7 @@ fn draw_panel<DB: DrawingBackend>(
         .map_err(s)?;
     chart
         .configure_mesh()
-        .x_desc(&panel.x_label)
+        .x_desc(&x_desc)
         .y_desc(&panel.y_label)
         .x_label_formatter(&|v| tick_label(*v, x1 / x0))
         .y_label_formatter(&|v| tick_label(*v, y1 / y0))
@@ -136,7 +142,7 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_desc_style(("sans-serif", 14))
         .draw()
         .map_err(s)?;
-    if let Some((m, label)) = &panel.mark {
+    if let Some((m, _)) = &panel.mark {
         let grey = RGBColor(120, 120, 120);
         chart
             .draw_series(DashedLineSeries::new(
@@ -145,13 +151,6 @@ fn draw_panel<DB: DrawingBackend>(
                 4,
                 grey.stroke_width(1),
             ))
-            .map_err(s)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                label.clone(),
-                (*m * 1.05, y1 / 1.35),
-                ("sans-serif", 12).into_font().color(&grey),
-            )))
             .map_err(s)?;
     }
     for line in &panel.lines {

@@ -101,10 +101,15 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         super::workers::run_workers(E::NAME, shard, usize::from(args.workers))?;
     }
     let bar = crate::progress(chosen.len(), E::NAME);
-    let one = |k: usize| -> Result<(Vec<E::Row>, f64, bool, bool)> {
+    let one = |k: usize| -> Result<Outcome<E::Row>> {
         let key = key_of(&loaded.toml, k)?;
         let out = match resume::load::<E::Row>(&state, &ids[k], &key) {
-            Some(stored) => (stored.rows, stored.seconds, true, stored.adopted.is_some()),
+            Some(stored) => Outcome {
+                rows: stored.rows,
+                seconds: stored.seconds,
+                resumed: true,
+                adopted: stored.adopted.is_some(),
+            },
             None => {
                 let t = Instant::now();
                 let rows = E::run(&cases[k], &ctx).map_err(|e| HarnessError::Case {
@@ -113,21 +118,26 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
                 })?;
                 let seconds = t.elapsed().as_secs_f64();
                 resume::store(&state, &ids[k], &key, seconds, &rows)?;
-                (rows, seconds, false, false)
+                Outcome {
+                    rows,
+                    seconds,
+                    resumed: false,
+                    adopted: false,
+                }
             }
         };
         bar.inc(1);
         Ok(out)
     };
-    let results: Vec<(Vec<E::Row>, f64, bool, bool)> = if E::PARALLEL {
+    let results: Vec<Outcome<E::Row>> = if E::PARALLEL {
         run_parallel(&chosen, &one)?
     } else {
         chosen.iter().map(|&k| one(k)).collect::<Result<_>>()?
     };
     bar.finish_and_clear();
-    let resumed = results.iter().filter(|r| r.2).count();
-    let adopted = results.iter().filter(|r| r.3).count();
-    let compute_s: f64 = results.iter().map(|r| r.1).sum();
+    let resumed = results.iter().filter(|r| r.resumed).count();
+    let adopted = results.iter().filter(|r| r.adopted).count();
+    let compute_s: f64 = results.iter().map(|r| r.seconds).sum();
     if !shard.is_all() || !args.only.is_empty() {
         println!(
             "{}: {} of {} cases done ({resumed} from markers in {}); run without --shard/--only for the tables",
@@ -138,7 +148,7 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         );
         return Ok(());
     }
-    let rows: Vec<E::Row> = results.into_iter().flat_map(|r| r.0).collect();
+    let rows: Vec<E::Row> = results.into_iter().flat_map(|r| r.rows).collect();
     write_outputs::<E>(&rows, &ctx)?;
     let provenance = Provenance {
         config_file: config_path.display().to_string(),
@@ -149,6 +159,15 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         compute_s,
     };
     provenance.write(info, E::NAME, &layout, started)
+}
+
+/// What one case gave: its rows, the seconds they took, and whether they came from a marker
+/// (adopted from another config, or this config's).
+struct Outcome<R> {
+    rows: Vec<R>,
+    seconds: f64,
+    resumed: bool,
+    adopted: bool,
 }
 
 /// Runs `f` on every item on [`rayon::current_num_threads`] plain threads (not rayon

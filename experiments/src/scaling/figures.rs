@@ -154,7 +154,7 @@ pub fn draw(rows: &[Row], ctx: &Ctx<'_, Scaling>) -> Result<()> {
         &query,
     )?;
     let build = LogLogFigure {
-        title: format!("Build time ({threads} build threads) and memory vs size"),
+        title: format!("Build time (builds on {threads} thread(s)) and memory vs size"),
         panels: vec![
             build_panel(rows, &maps, "landmarks", false),
             build_panel(rows, &maps, "landmarks", true),
