@@ -167,9 +167,26 @@ fn cost(rows: &[Row], ctx: &Ctx<'_, Incremental>) -> Result<()> {
         memory.push(series(format!("{n}: dense extent"), n, &|r| {
             r.dense_extent_bytes as f64 * mb
         }));
-        memory.push(series(format!("{n}: dense site"), n, &|r| {
+        let mut site = series(format!("{n}: dense site"), n, &|r| {
             r.site_dense_bytes as f64 * mb
-        }));
+        });
+        // The conditions share the site's box: a later line equal to an earlier one would hide
+        // it, so its name says so.
+        let range = |s: &Series| {
+            s.points
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                    (a.min(p.1), b.max(p.1))
+                })
+        };
+        if let Some(same) = memory
+            .iter()
+            .filter(|m| m.name.ends_with(": dense site"))
+            .find(|m| range(m) == range(&site))
+        {
+            site.name = format!("{} (= {})", site.name, same.name);
+        }
+        memory.push(site);
     }
     let panels = [
         Panel {
