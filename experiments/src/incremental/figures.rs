@@ -167,11 +167,11 @@ fn cost(rows: &[Row], ctx: &Ctx<'_, Incremental>) -> Result<()> {
         memory.push(series(format!("{n}: dense extent"), n, &|r| {
             r.dense_extent_bytes as f64 * mb
         }));
-        let mut site = series(format!("{n}: dense site"), n, &|r| {
+        let site = series(format!("{n}: dense site"), n, &|r| {
             r.site_dense_bytes as f64 * mb
         });
-        // The conditions share the site's box: a later line equal to an earlier one would hide
-        // it, so its name says so.
+        // The conditions share the site's box: a second equal line would hide the first, so
+        // one line is drawn for both and named after both.
         let range = |s: &Series| {
             s.points
                 .iter()
@@ -179,14 +179,16 @@ fn cost(rows: &[Row], ctx: &Ctx<'_, Incremental>) -> Result<()> {
                     (a.min(p.1), b.max(p.1))
                 })
         };
-        if let Some(same) = memory
-            .iter()
-            .filter(|m| m.name.ends_with(": dense site"))
-            .find(|m| range(m) == range(&site))
+        match memory
+            .iter_mut()
+            .find(|m| m.name.ends_with(": dense site") && range(m) == range(&site))
         {
-            site.name = format!("{} (= {})", site.name, same.name);
+            Some(same) => {
+                let groups = same.name.trim_end_matches(": dense site").to_string();
+                same.name = format!("{groups}, {n}: dense site");
+            }
+            None => memory.push(site),
         }
-        memory.push(site);
     }
     let panels = [
         Panel {
