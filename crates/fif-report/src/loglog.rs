@@ -121,7 +121,7 @@ fn draw_panel<DB: DrawingBackend>(
     // The marked x's label goes with the axis description: inside the plot it would sit on
     // whichever series passes there.
     let x_desc = match &panel.mark {
-        Some((_, label)) => format!("{} (dashed: {label})", panel.x_label),
+        Some((_, label)) => format!("{} (grey line: {label})", panel.x_label),
         None => panel.x_label.clone(),
     };
     let mut chart = ChartBuilder::on(area)
