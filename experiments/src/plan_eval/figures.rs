@@ -51,16 +51,18 @@ pub fn draw(rows: &[Row], ctx: &Ctx<'_, PlanEval>) -> Result<()> {
                 .fold(0.0f64, f64::max)
                 .max(1e-3)
                 * 1.05;
-            let series: Vec<Series> = maps
-                .iter()
-                .map(|m| {
-                    let v: Vec<f64> = sel.iter().filter(|r| &r.map == m).map(|r| err(r)).collect();
-                    Series {
-                        name: m.clone(),
-                        points: cumulative(&v, max, 60),
-                    }
-                })
-                .collect();
+            // A curve equal to an earlier map's (an inert run repeats No Info's views) is drawn
+            // under the later one: its name says so.
+            let mut series: Vec<Series> = Vec::with_capacity(maps.len());
+            for m in &maps {
+                let v: Vec<f64> = sel.iter().filter(|r| &r.map == m).map(|r| err(r)).collect();
+                let points = cumulative(&v, max, 60);
+                let name = match series.iter().find(|s| s.points == points) {
+                    Some(same) => format!("{m} (= {})", same.name),
+                    None => m.clone(),
+                };
+                series.push(Series { name, points });
+            }
             line_chart(
                 &ctx.layout.figure(&stem(
                     &format!("{base}_{what}_{}", lm.replace('-', "_")),
