@@ -51,14 +51,17 @@ pub fn draw(rows: &[Row], ctx: &Ctx<'_, PlanEval>) -> Result<()> {
                 .fold(0.0f64, f64::max)
                 .max(1e-3)
                 * 1.05;
-            // A curve equal to an earlier map's (an inert run repeats No Info's views) is drawn
-            // under the later one: its name says so.
+            // A curve equal to an earlier map's (an inert run repeats No Info's views), or
+            // within a line's width of it, is drawn over the earlier one: its name says so.
             let mut series: Vec<Series> = Vec::with_capacity(maps.len());
             for m in &maps {
                 let v: Vec<f64> = sel.iter().filter(|r| &r.map == m).map(|r| err(r)).collect();
                 let points = cumulative(&v, max, 60);
-                let name = match series.iter().find(|s| s.points == points) {
-                    Some(same) => format!("{m} (= {})", same.name),
+                let same = series
+                    .iter()
+                    .find_map(|s| coincides(&s.points, &points).map(|sign| (sign, &s.name)));
+                let name = match same {
+                    Some((sign, earlier)) => format!("{m} ({sign} {earlier})"),
                     None => m.clone(),
                 };
                 series.push(Series { name, points });
@@ -77,4 +80,40 @@ pub fn draw(rows: &[Row], ctx: &Ctx<'_, PlanEval>) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Largest gap (in the curve's y units, percent of views) at which a later curve is drawn as
+/// covering an earlier one: about a line's width at the figures' scale.
+const COVERS_PCT: f64 = 1.0;
+
+/// `Some("=")` where the cumulative curves `a` and `b` (same bins) are equal, `Some("≈")`
+/// where they differ by at most [`COVERS_PCT`] at every bin, else `None`.
+fn coincides(a: &[(f64, f64)], b: &[(f64, f64)]) -> Option<&'static str> {
+    if a == b {
+        return Some("=");
+    }
+    let same_bins = a.len() == b.len() && a.iter().zip(b).all(|(p, q)| p.0 == q.0);
+    let gap = a
+        .iter()
+        .zip(b)
+        .map(|(p, q)| (p.1 - q.1).abs())
+        .fold(0.0, f64::max);
+    (same_bins && gap <= COVERS_PCT).then_some("≈")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coincides;
+
+    #[test]
+    fn curves_are_named_equal_close_or_distinct() {
+        let a = [(0.0, 0.0), (1.0, 50.0), (2.0, 90.0)];
+        assert_eq!(coincides(&a, &a), Some("="));
+        let close = [(0.0, 0.0), (1.0, 50.9), (2.0, 89.2)];
+        assert_eq!(coincides(&a, &close), Some("≈"));
+        let apart = [(0.0, 0.0), (1.0, 52.0), (2.0, 90.0)];
+        assert_eq!(coincides(&a, &apart), None);
+        let other_bins = [(0.0, 0.0), (1.5, 50.0), (2.0, 90.0)];
+        assert_eq!(coincides(&a, &other_bins), None);
+    }
 }

@@ -173,14 +173,19 @@ pub fn run(key: &RunKey, config: &Config, setup: &Setup, layout: &Layout) -> Res
         .map_err(HarnessError::Experiment)?;
     let mut row = record(key, &result, &validity, &wm, map, &esdf, sg);
     row.note = note;
+    // No Info has no information term: its refused share is NaN in the table, "-" here.
+    let refused = if row.info_active_fraction.is_nan() {
+        "-".to_string()
+    } else {
+        format!("{:.1} %", 100.0 * row.info_active_fraction)
+    };
     println!(
-        "{}: found {} cost {:.2} vertices {} in {:.1} s, information refused {:.1} % of states",
+        "{}: found {} cost {:.2} vertices {} in {:.1} s, information refused {refused} of states",
         key.id(),
         row.found,
         row.cost,
         row.vertices,
         row.time_s,
-        100.0 * row.info_active_fraction
     );
     Ok(vec![row])
 }
