@@ -57,11 +57,13 @@ pub fn draw(rows: &[Row], ctx: &Ctx<'_, PlanEval>) -> Result<()> {
             for m in &maps {
                 let v: Vec<f64> = sel.iter().filter(|r| &r.map == m).map(|r| err(r)).collect();
                 let points = cumulative(&v, max, 60);
+                // Named after the earlier map itself, not its legend text (no nested names).
                 let same = series
                     .iter()
-                    .find_map(|s| coincides(&s.points, &points).map(|sign| (sign, &s.name)));
+                    .zip(&maps)
+                    .find_map(|(s, earlier)| coincides(&s.points, &points).map(|c| (c, earlier)));
                 let name = match same {
-                    Some((sign, earlier)) => format!("{m} ({sign} {earlier})"),
+                    Some((c, earlier)) => format!("{m} ({c} {earlier})"),
                     None => m.clone(),
                 };
                 series.push(Series { name, points });
