@@ -682,8 +682,11 @@ fn regression_interrupted_write_left_a_temporary_file() {
         .spawn()
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(800));
+    // SIGTERM, not SIGINT: a test run started as a background job of a shell without job
+    // control inherits an ignored SIGINT (POSIX shells ignore it for asynchronous commands), so
+    // the build would finish. Neither signal has a handler here: both end the process as Ctrl-C.
     Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args(["-TERM", &child.id().to_string()])
         .status()
         .unwrap();
     let status = child.wait().unwrap();
