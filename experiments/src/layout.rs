@@ -3,7 +3,8 @@
 //!
 //! Under an output root (the repository by default, `out/quick/` for quick runs):
 //! ```text
-//! results/<experiment>/            summary.{csv,parquet}, raw.*, run.json, table.md
+//! results/<experiment>/            summary.{csv,parquet}, raw.*, run.json, table.md,
+//!                                  cases.{csv,parquet}, case_rows.parquet (every harness run)
 //! results/warehouse/[<condition>/] map_warehouse: <set>.csv (r2-a20, r1-a30), model.json
 //!                                  (summary and run.json of both conditions in results/warehouse/)
 //! results/planning/<planner>/      rrt and trajopt: summary, run.json, and per run
@@ -16,6 +17,15 @@
 use std::path::{Path, PathBuf};
 
 use crate::planning::MapVariant;
+
+/// The provenance file of an experiment's run, in its results folder.
+pub const RUN_JSON: &str = "run.json";
+/// The stem of the per-case record (`cases.csv`: one line per case, its key, revision, commit
+/// and seconds), in an experiment's results folder.
+pub const CASES: &str = "cases";
+/// The stem of every row with its case's id (`case_rows.parquet`), in an experiment's results
+/// folder: the markers' contents, committed, so that any number traces back to its case.
+pub const CASE_ROWS: &str = "case_rows";
 
 /// The output root's folders.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -117,6 +127,11 @@ impl Layout {
     /// A figure's path without extension (the writers add `.png` and `.svg`).
     pub fn figure(&self, stem: &str) -> PathBuf {
         self.figures.join(stem)
+    }
+
+    /// The provenance of `experiment`'s last whole run: `<results>/run.json`.
+    pub fn run_json(&self, experiment: &str) -> PathBuf {
+        self.results(experiment).join(RUN_JSON)
     }
 
     /// The resume markers of `experiment`.

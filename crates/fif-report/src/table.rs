@@ -56,10 +56,7 @@ impl Table {
 
     /// Writes `dir/stem.csv` and `dir/stem.parquet`, each atomically.
     pub fn write(&mut self, dir: &Path, stem: &str) -> Result<()> {
-        std::fs::create_dir_all(dir).map_err(|e| ReportError::Io {
-            path: dir.display().to_string(),
-            why: e.to_string(),
-        })?;
+        self.write_parquet(dir, stem)?;
         let csv_path = dir.join(format!("{stem}.csv"));
         let mut buf = Vec::new();
         CsvWriter::new(&mut buf)
@@ -69,7 +66,15 @@ impl Table {
                 path: csv_path.display().to_string(),
                 why: e.to_string(),
             })?;
-        write_atomic(&csv_path, &buf)?;
+        write_atomic(&csv_path, &buf)
+    }
+
+    /// Writes `dir/stem.parquet` only, atomically (a table too large to be read as text).
+    pub fn write_parquet(&mut self, dir: &Path, stem: &str) -> Result<()> {
+        std::fs::create_dir_all(dir).map_err(|e| ReportError::Io {
+            path: dir.display().to_string(),
+            why: e.to_string(),
+        })?;
         let pq_path = dir.join(format!("{stem}.parquet"));
         let mut cur = Cursor::new(Vec::new());
         ParquetWriter::new(&mut cur)

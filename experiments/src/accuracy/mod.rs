@@ -22,6 +22,8 @@ pub struct Accuracy;
 
 impl Experiment for Accuracy {
     const NAME: &'static str = "accuracy";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["maps"];
     type Config = Config;
     type Case = String;
     type Row = Row;

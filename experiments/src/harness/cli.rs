@@ -36,24 +36,14 @@ pub struct Args {
     /// interpreter, such as the COLMAP registration; 1: in this process.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=64))]
     pub workers: u16,
-    /// Adopt, do not run: for every chosen case (`--only`, `--shard`) without a marker under
-    /// the current key, take the marker made by a run of this config file (with the
-    /// `--adopt-set` overrides) as the current config's, then exit. For a config change that
-    /// does not touch those cases (which conditions run together, another planner's stride);
-    /// the harness cannot check that, so the markers and `run.json` record the adoption.
-    #[arg(long, value_name = "FILE")]
-    pub adopt_config: Option<PathBuf>,
-    /// An override of the adopted run (repeatable, as `--set`).
-    #[arg(
-        long = "adopt-set",
-        value_name = "KEY=VALUE",
-        requires = "adopt_config"
-    )]
-    pub adopt_set: Vec<String>,
-    /// The output root of the adopted run, when it was not this one (its input files were
-    /// named under it); its markers must have been copied into this run's state folder.
-    #[arg(long, value_name = "ROOT", requires = "adopt_config")]
-    pub adopt_out: Option<PathBuf>,
+    /// Read the markers of cases computed at another revision of the experiment (stale) as
+    /// their results instead of rerunning them; `run.json` and the results page count them as
+    /// stale. Without it a stale case is rerun.
+    #[arg(long)]
+    pub keep_stale: bool,
+    /// The id of the run this process belongs to (set by `--workers` for its workers).
+    #[arg(long, hide = true)]
+    pub run_id: Option<String>,
 }
 
 impl Args {

@@ -10,9 +10,13 @@
 //!   config), `--out ROOT`, `--only CASE`, `--shard i/n`;
 //! - the output root ([`crate::layout::Layout`]): `results/` + `figures/` of the repository by
 //!   default, `out/quick/` for `--quick`, so a quick run never touches committed files;
-//! - the resume marker per case ([`resume`]: the rows stored under a hash of config + case);
+//! - the resume marker per case ([`resume`]: the rows stored under a hash of what the case reads,
+//!   checksummed, with the experiment's revision and the commit that computed them);
 //! - parallelism across cases (rayon) where [`Experiment::PARALLEL`] allows it;
-//! - progress, and provenance (`run.json`: merged config, commit, the compute time of the data);
+//! - progress, and provenance (`run.json`: merged config, commit, revision, the cases computed,
+//!   resumed and stale, every commit that computed a row, the compute time of the data), and
+//!   the per-case record (`cases.csv`: key, revision, commit, seconds) with every row tagged
+//!   with its case (`case_rows.parquet`), so that any number traces back to its case;
 //! - tables from rows by serde ([`table::table`]), written as CSV + Parquet.
 
 pub mod cells;
@@ -40,6 +44,16 @@ use crate::layout::Layout;
 pub trait Experiment: Sized {
     /// The name: the config file's stem, the results folder and the binary.
     const NAME: &'static str;
+    /// The revision of what the cases compute: bump it with every change to the code that can
+    /// change a case's rows (a fix, a new column, another algorithm). A marker of another
+    /// revision is stale: it is rerun, or with `--keep-stale` read and counted as stale in
+    /// `run.json` and on the results page, never read silently ([`resume`]).
+    const REVISION: u32;
+    /// The config keys (dotted paths, `planning.variants`) that only enumerate the cases, each
+    /// case carrying its own entry (a map, a seed, a condition): they are left out of the case
+    /// keys, so that adding a map runs only that map's cases. Every other key is in every case's
+    /// key. A listed key the config lacks is an error.
+    const CASE_LISTS: &'static [&'static str];
     /// Whether cases may run in parallel (false for timing measurements).
     const PARALLEL: bool = true;
     /// The parameters, read from `experiments/config/<NAME>.toml` (no Rust defaults).

@@ -38,6 +38,7 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     let ctx = Ctx::<E>::new(&loaded.config, &layout, args.quick);
     let cases = E::cases_at(&loaded.config, &layout)?;
     let ids: Vec<String> = cases.iter().map(E::case_id).collect();
+    refuse_duplicates(&ids)?;
     for o in &args.only {
         if !ids.iter().any(|id| picks(o, id)) {
             return Err(HarnessError::Usage(format!(
@@ -53,62 +54,52 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         })
         .collect();
     let state = layout.state(E::NAME);
+    let shared = resume::shared_config(&loaded.toml, E::CASE_LISTS)?;
     // The key names the inputs by their paths under the run's output root.
-    let key_in = |toml: &str, k: usize, layout: &Layout| {
+    let key_of = |k: usize| {
         resume::case_key(
-            &resume::with_inputs(toml, &E::case_inputs(&cases[k], layout)),
+            &resume::with_inputs(&shared, &E::case_inputs(&cases[k], &layout)),
             &cases[k],
         )
     };
-    let key_of = |toml: &str, k: usize| key_in(toml, k, &layout);
-    if let Some(old) = &args.adopt_config {
-        let before = config::load::<toml::Table>(old, args.quick, &args.adopt_set)?;
-        let old_layout = args
-            .adopt_out
-            .as_deref()
-            .map_or(layout.clone(), Layout::under);
-        let note = std::iter::once(old.display().to_string())
-            .chain(args.adopt_set.iter().map(|s| format!("--set {s}")))
-            .chain(
-                args.adopt_out
-                    .iter()
-                    .map(|o| format!("--out {}", o.display())),
-            )
-            .collect::<Vec<_>>()
-            .join(" ");
-        let mut counts = [0usize; 3];
-        for &k in &chosen {
-            let a = resume::adopt(
-                &state,
-                &ids[k],
-                &key_in(&before.toml, k, &old_layout)?,
-                &key_of(&loaded.toml, k)?,
-                &note,
-            )?;
-            counts[a as usize] += 1;
-        }
-        println!(
-            "{}: of {} chosen cases, {} adopted from {note}, {} already current, {} without a marker of either config",
-            E::NAME,
-            chosen.len(),
-            counts[resume::Adoption::Adopted as usize],
-            counts[resume::Adoption::Current as usize],
-            counts[resume::Adoption::Missing as usize]
-        );
-        return Ok(());
-    }
+    let run_id = args.run_id.clone().unwrap_or_else(new_run_id);
     if args.workers > 1 {
-        super::workers::run_workers(E::NAME, shard, usize::from(args.workers))?;
+        super::workers::run_workers(E::NAME, shard, usize::from(args.workers), &run_id)?;
     }
     let bar = crate::progress(chosen.len(), E::NAME);
     let one = |k: usize| -> Result<Outcome<E::Row>> {
-        let key = key_of(&loaded.toml, k)?;
-        let out = match resume::load::<E::Row>(&state, &ids[k], &key) {
-            Some(stored) => Outcome {
-                rows: stored.rows,
-                seconds: stored.seconds,
-                resumed: true,
-                adopted: stored.adopted.is_some(),
+        let key = key_of(k)?;
+        let stored = match resume::load::<E::Row>(&state, &ids[k], &key, E::REVISION) {
+            resume::Lookup::Current(s) if s.stamp.run == run_id => Some((s, Source::Computed)),
+            resume::Lookup::Current(s) => Some((s, Source::Resumed)),
+            resume::Lookup::Stale(s) if args.keep_stale => Some((s, Source::Stale)),
+            resume::Lookup::Stale(s) => {
+                bar.println(format!(
+                    "{}: case {}: its marker is of revision {} (computed by {}), the code's is {}: rerun",
+                    E::NAME,
+                    ids[k],
+                    s.stamp.revision,
+                    s.stamp.commit,
+                    E::REVISION
+                ));
+                None
+            }
+            resume::Lookup::Rejected(why) => {
+                bar.println(format!(
+                    "{}: case {}: not a result: {why}: rerun",
+                    E::NAME,
+                    ids[k]
+                ));
+                None
+            }
+            resume::Lookup::Missing => None,
+        };
+        let out = match stored {
+            Some((s, source)) => Outcome {
+                key,
+                rows: s.rows,
+                stamp: s.stamp,
+                source,
             },
             None => {
                 let t = Instant::now();
@@ -116,13 +107,18 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
                     case: ids[k].clone(),
                     why: e.to_string(),
                 })?;
-                let seconds = t.elapsed().as_secs_f64();
-                resume::store(&state, &ids[k], &key, seconds, &rows)?;
+                let stamp = resume::Stamp {
+                    revision: E::REVISION,
+                    commit: info.git_revision.clone(),
+                    run: run_id.clone(),
+                    seconds: t.elapsed().as_secs_f64(),
+                };
+                resume::store(&state, &ids[k], &key, &stamp, &rows)?;
                 Outcome {
+                    key,
                     rows,
-                    seconds,
-                    resumed: false,
-                    adopted: false,
+                    stamp,
+                    source: Source::Computed,
                 }
             }
         };
@@ -135,39 +131,138 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         chosen.iter().map(|&k| one(k)).collect::<Result<_>>()?
     };
     bar.finish_and_clear();
-    let resumed = results.iter().filter(|r| r.resumed).count();
-    let adopted = results.iter().filter(|r| r.adopted).count();
-    let compute_s: f64 = results.iter().map(|r| r.seconds).sum();
+    let count = |s: Source| results.iter().filter(|r| r.source == s).count();
     if !shard.is_all() || !args.only.is_empty() {
         println!(
-            "{}: {} of {} cases done ({resumed} from markers in {}); run without --shard/--only for the tables",
+            "{}: {} of {} cases done ({} computed, {} from markers, {} stale, in {}); run without --shard/--only for the tables",
             E::NAME,
             chosen.len(),
             cases.len(),
+            count(Source::Computed),
+            count(Source::Resumed),
+            count(Source::Stale),
             state.display()
         );
         return Ok(());
     }
-    let rows: Vec<E::Row> = results.into_iter().flat_map(|r| r.rows).collect();
-    write_outputs::<E>(&rows, &ctx)?;
+    let all_rows: Vec<E::Row> = results.iter().flat_map(|r| r.rows.clone()).collect();
+    write_outputs::<E>(&all_rows, &ctx)?;
+    write_case_records::<E>(&ids, &results, &layout)?;
     let provenance = Provenance {
         config_file: config_path.display().to_string(),
         overlay: loaded.overlay.map(|p| p.display().to_string()),
+        revision: E::REVISION,
         cases: cases.len(),
-        resumed,
-        adopted,
-        compute_s,
+        computed: count(Source::Computed),
+        resumed: count(Source::Resumed),
+        stale: count(Source::Stale),
+        commits: commits(&results),
+        compute_s: results.iter().map(|r| r.stamp.seconds).sum(),
     };
     provenance.write(info, E::NAME, &layout, started)
 }
 
-/// What one case gave: its rows, the seconds they took, and whether they came from a marker
-/// (adopted from another config, or this config's).
+/// A fresh run id: the time now (to the nanosecond) and this process's id.
+fn new_run_id() -> String {
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap_or_default();
+    format!(
+        "{}.{:09}-{}",
+        now.as_secs(),
+        now.subsec_nanos(),
+        std::process::id()
+    )
+}
+
+/// Two cases with one id would share a marker (and `--only` could not tell them apart).
+fn refuse_duplicates(ids: &[String]) -> Result<()> {
+    let mut seen = std::collections::HashSet::new();
+    match ids.iter().find(|id| !seen.insert(id.as_str())) {
+        Some(id) => Err(HarnessError::Experiment(format!(
+            "two cases have the id '{id}' (they would share one resume marker)"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Where a case's rows came from in this run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+enum Source {
+    /// Computed by this run (in this process or one of its `--workers`).
+    Computed,
+    /// Read from the marker of an earlier run at the current revision.
+    Resumed,
+    /// Read from the marker of an earlier run at another revision (`--keep-stale`).
+    Stale,
+}
+
+/// What one case gave: its key, its rows, who computed them and where they came from.
 struct Outcome<R> {
+    key: String,
     rows: Vec<R>,
+    stamp: resume::Stamp,
+    source: Source,
+}
+
+/// One line of `cases.csv`: a case, its key and who computed its rows.
+#[derive(serde::Serialize)]
+struct CaseRecord<'a> {
+    case_id: &'a str,
+    key: &'a str,
+    revision: u32,
+    commit: &'a str,
     seconds: f64,
-    resumed: bool,
-    adopted: bool,
+    rows: u64,
+    source: Source,
+}
+
+/// Writes `cases.{csv,parquet}` (one record per case) and `case_rows.parquet` (every row tagged
+/// with its case) into the experiment's results folder.
+fn write_case_records<E: Experiment>(
+    ids: &[String],
+    results: &[Outcome<E::Row>],
+    layout: &Layout,
+) -> Result<()> {
+    let dir = layout.results(E::NAME);
+    let records: Vec<CaseRecord<'_>> = ids
+        .iter()
+        .zip(results)
+        .map(|(id, r)| CaseRecord {
+            case_id: id,
+            key: &r.key,
+            revision: r.stamp.revision,
+            commit: &r.stamp.commit,
+            seconds: r.stamp.seconds,
+            rows: r.rows.len() as u64,
+            source: r.source,
+        })
+        .collect();
+    if records.is_empty() {
+        return Ok(());
+    }
+    super::table::table(&records)?.write(&dir, crate::layout::CASES)?;
+    if results.iter().any(|r| !r.rows.is_empty()) {
+        let tagged = ids
+            .iter()
+            .zip(results)
+            .map(|(id, r)| (id.as_str(), &r.rows[..]));
+        super::table::tagged_table(tagged)?.write_parquet(&dir, crate::layout::CASE_ROWS)?;
+    }
+    Ok(())
+}
+
+/// Every commit that computed a row of `results`, with its number of cases, in first-seen order.
+fn commits<R>(results: &[Outcome<R>]) -> Vec<(String, usize)> {
+    let mut out: Vec<(String, usize)> = Vec::new();
+    for r in results {
+        match out.iter_mut().find(|(c, _)| *c == r.stamp.commit) {
+            Some((_, n)) => *n += 1,
+            None => out.push((r.stamp.commit.clone(), 1)),
+        }
+    }
+    out
 }
 
 /// Runs `f` on every item on [`rayon::current_num_threads`] plain threads (not rayon
@@ -271,10 +366,17 @@ fn write_outputs<E: Experiment>(rows: &[E::Row], ctx: &Ctx<'_, E>) -> Result<()>
 struct Provenance {
     config_file: String,
     overlay: Option<String>,
+    /// The experiment's revision when the tables were made.
+    revision: u32,
     cases: usize,
+    /// Cases computed by this run.
+    computed: usize,
+    /// Cases read from markers of earlier runs at the current revision.
     resumed: usize,
-    /// Of the resumed cases, those whose markers were adopted from another config.
-    adopted: usize,
+    /// Cases read from markers of another revision (`--keep-stale`).
+    stale: usize,
+    /// Every commit that computed a row, with its number of cases.
+    commits: Vec<(String, usize)>,
     compute_s: f64,
 }
 
@@ -292,12 +394,20 @@ impl Provenance {
             o.remove("seed");
             o.insert("config_file".into(), self.config_file.into());
             o.insert("quick_overlay".into(), self.overlay.into());
+            o.insert("revision".into(), self.revision.into());
             o.insert("cases".into(), self.cases.into());
+            o.insert("cases_computed".into(), self.computed.into());
             o.insert("cases_resumed".into(), self.resumed.into());
-            o.insert("cases_adopted".into(), self.adopted.into());
+            o.insert("cases_stale".into(), self.stale.into());
+            let commits: serde_json::Map<String, serde_json::Value> = self
+                .commits
+                .into_iter()
+                .map(|(c, n)| (c, n.into()))
+                .collect();
+            o.insert("commits".into(), commits.into());
             o.insert("compute_s".into(), self.compute_s.into());
         }
-        let path = layout.results(name).join("run.json");
+        let path = layout.run_json(name);
         let text =
             serde_json::to_string_pretty(&v).map_err(|e| HarnessError::Table(e.to_string()))?;
         fif_core::io::write_atomic(&path, text.as_bytes()).map_err(|e| io_error(&path, e))
@@ -311,12 +421,16 @@ mod tests {
     use crate::testdir::TestDir;
     use serde::{Deserialize, Serialize};
 
-    struct Toy;
+    /// A toy experiment at revision `R`: one case per entry of `cases`, its value the entry
+    /// times `scale` (case 1 gives a NaN); it counts the cases it computes.
+    struct Toy<const R: u32>;
+
+    static COMPUTED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
     #[derive(Serialize, Deserialize)]
     #[serde(deny_unknown_fields)]
     struct ToyConfig {
-        cases: u64,
+        cases: Vec<u64>,
         scale: f64,
     }
 
@@ -326,14 +440,16 @@ mod tests {
         value: f64,
     }
 
-    impl Experiment for Toy {
+    impl<const R: u32> Experiment for Toy<R> {
         const NAME: &'static str = "toy";
+        const REVISION: u32 = R;
+        const CASE_LISTS: &'static [&'static str] = &["cases"];
         type Config = ToyConfig;
         type Case = u64;
         type Row = ToyRow;
         type Setup = ();
         fn cases(c: &ToyConfig) -> Result<Vec<u64>> {
-            Ok((0..c.cases).collect())
+            Ok(c.cases.clone())
         }
         fn case_id(c: &u64) -> String {
             format!("c{c}")
@@ -342,10 +458,11 @@ mod tests {
             Ok(())
         }
         fn run(c: &u64, ctx: &Ctx<'_, Self>) -> Result<Vec<ToyRow>> {
+            COMPUTED.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
             let value = if *c == 1 {
                 f64::NAN
             } else {
-                *c as f64 * ctx.config.scale
+                *c as f64 * ctx.config.scale + f64::from(R - 1) * 1000.0
             };
             Ok(vec![ToyRow { case: *c, value }])
         }
@@ -415,10 +532,10 @@ mod tests {
         assert!(!picks("dense/*", "paper-like/top/r2-a20/gp-det/seed-0"));
     }
 
-    fn run_toy(dir: &TestDir, config: &str, shard: Option<Shard>) -> serde_json::Value {
+    fn args(dir: &TestDir, config: &str, shard: Option<Shard>, keep_stale: bool) -> Args {
         let path = dir.path().join("toy.toml");
         std::fs::write(&path, config).unwrap();
-        let args = Args {
+        Args {
             config: Some(path),
             quick: false,
             out: Some(dir.path().join("out")),
@@ -426,88 +543,145 @@ mod tests {
             set: vec![],
             shard,
             workers: 1,
-            adopt_config: None,
-            adopt_set: vec![],
-            adopt_out: None,
-        };
-        run::<Toy>(&args).unwrap();
+            keep_stale,
+            run_id: None,
+        }
+    }
+
+    fn run_json(dir: &TestDir) -> serde_json::Value {
         let info = dir.path().join("out/results/toy/run.json");
         serde_json::from_str(&std::fs::read_to_string(info).unwrap_or_default())
             .unwrap_or(serde_json::Value::Null)
     }
 
-    #[test]
-    fn adopted_markers_resume_under_the_new_config_and_run_json_counts_them() {
-        let dir = TestDir::new("runner-adopt");
-        let old = dir.path().join("old.toml");
-        std::fs::write(&old, "cases = 3\nscale = 1.0\n").unwrap();
-        run_toy(&dir, "cases = 3\nscale = 1.0\n", None);
-        let path = dir.path().join("toy.toml");
-        std::fs::write(&path, "cases = 3\nscale = 2.0\n").unwrap();
-        let adopt = |only: Vec<String>| {
-            let args = Args {
-                config: Some(path.clone()),
-                quick: false,
-                out: Some(dir.path().join("out")),
-                only,
-                set: vec![],
-                shard: None,
-                workers: 1,
-                adopt_config: Some(old.clone()),
-                adopt_set: vec!["cases=3".into()],
-                adopt_out: None,
-            };
-            run::<Toy>(&args).unwrap();
-        };
-        // Only c0 and c2 are declared untouched by the change; c1 runs again.
-        adopt(vec!["c0".into(), "c2".into()]);
-        let info = run_toy(&dir, "cases = 3\nscale = 2.0\n", None);
-        assert_eq!(
-            (
-                info["cases_resumed"].as_u64(),
-                info["cases_adopted"].as_u64()
-            ),
-            (Some(2), Some(2))
-        );
-        let csv = std::fs::read_to_string(dir.path().join("out/results/toy/summary.csv")).unwrap();
-        // c2 keeps the old config's row (2 x 1.0); c1 (NaN either way) was recomputed.
-        assert!(csv.contains("2,2.0") && !csv.contains("2,4.0"), "{csv}");
-        // A second adoption finds the markers current and changes nothing.
-        adopt(vec![]);
-        let again = run_toy(&dir, "cases = 3\nscale = 2.0\n", None);
-        assert_eq!(again["cases_adopted"].as_u64(), Some(2));
+    fn run_toy(dir: &TestDir, config: &str, shard: Option<Shard>) -> serde_json::Value {
+        run::<Toy<1>>(&args(dir, config, shard, false)).unwrap();
+        run_json(dir)
+    }
+
+    fn counts(v: &serde_json::Value) -> [u64; 4] {
+        ["cases", "cases_computed", "cases_resumed", "cases_stale"].map(|k| v[k].as_u64().unwrap())
+    }
+
+    fn summary(dir: &TestDir) -> String {
+        std::fs::read_to_string(dir.path().join("out/results/toy/summary.csv")).unwrap()
+    }
+
+    /// The toy's tests share its case counter: one at a time.
+    static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+    fn computed_by(f: impl FnOnce()) -> usize {
+        let before = COMPUTED.load(std::sync::atomic::Ordering::SeqCst);
+        f();
+        COMPUTED.load(std::sync::atomic::Ordering::SeqCst) - before
     }
 
     #[test]
     fn the_resume_marker_skips_unchanged_cases_and_reruns_changed_ones() {
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
         let dir = TestDir::new("runner-resume");
-        let first = run_toy(&dir, "cases = 2\nscale = 1.0\n", None);
-        assert_eq!(
-            (first["cases"].as_u64(), first["cases_resumed"].as_u64()),
-            (Some(2), Some(0))
-        );
-        // The key hashes the whole config: any change reruns every case.
-        let more = run_toy(&dir, "cases = 3\nscale = 1.0\n", None);
-        assert_eq!(more["cases_resumed"].as_u64(), Some(0));
+        let first = run_toy(&dir, "cases = [0, 1]\nscale = 1.0\n", None);
+        assert_eq!(counts(&first), [2, 2, 0, 0]);
+        // A case list's new entry runs only its case (each case carries its own entry).
+        let n = computed_by(|| {
+            let more = run_toy(&dir, "cases = [0, 1, 2]\nscale = 1.0\n", None);
+            assert_eq!(counts(&more), [3, 1, 2, 0]);
+        });
+        assert_eq!(n, 1);
         // Unchanged: every case (case 1's row is a NaN) comes from its marker.
-        let again = run_toy(&dir, "cases = 3\nscale = 1.0\n", None);
-        assert_eq!(again["cases_resumed"].as_u64(), Some(3));
-        let changed = run_toy(&dir, "cases = 3\nscale = 2.0\n", None);
-        assert_eq!(changed["cases_resumed"].as_u64(), Some(0));
-        let csv = std::fs::read_to_string(dir.path().join("out/results/toy/summary.csv")).unwrap();
+        let n = computed_by(|| {
+            let again = run_toy(&dir, "cases = [0, 1, 2]\nscale = 1.0\n", None);
+            assert_eq!(counts(&again), [3, 0, 3, 0]);
+        });
+        assert_eq!(n, 0);
+        // A key every case reads reruns every case.
+        let changed = run_toy(&dir, "cases = [0, 1, 2]\nscale = 2.0\n", None);
+        assert_eq!(counts(&changed), [3, 3, 0, 0]);
+        let csv = summary(&dir);
         assert_eq!(csv.lines().next(), Some("case,value"));
         assert!(csv.contains("2,4.0"), "{csv}");
+        // The provenance names the revision and the commit of every row.
+        assert_eq!(changed["revision"].as_u64(), Some(1));
+        let commits = changed["commits"].as_object().unwrap();
+        assert_eq!(
+            commits.values().map(|n| n.as_u64().unwrap()).sum::<u64>(),
+            3
+        );
+    }
+
+    /// Bumping the revision reruns every case (a fix changes the numbers at once); with
+    /// `--keep-stale` the old rows are read, and counted as stale, never as current.
+    #[test]
+    fn a_new_revision_reruns_its_cases_and_a_stale_marker_is_never_read_silently() {
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+        let dir = TestDir::new("runner-revision");
+        let cfg = "cases = [0, 2]\nscale = 1.0\n";
+        run_toy(&dir, cfg, None);
+        assert!(summary(&dir).contains("2,2.0"));
+        run::<Toy<2>>(&args(&dir, cfg, None, true)).unwrap();
+        assert_eq!(counts(&run_json(&dir)), [2, 0, 0, 2]);
+        assert!(
+            summary(&dir).contains("2,2.0"),
+            "the stale rows were kept, and counted"
+        );
+        let n = computed_by(|| run::<Toy<2>>(&args(&dir, cfg, None, false)).unwrap());
+        assert_eq!(n, 2);
+        assert_eq!(counts(&run_json(&dir)), [2, 2, 0, 0]);
+        assert!(summary(&dir).contains("2,1002.0"), "{}", summary(&dir));
+        // The per-case record says who computed each case.
+        let cases = std::fs::read_to_string(dir.path().join("out/results/toy/cases.csv")).unwrap();
+        assert!(
+            cases.starts_with("case_id,key,revision,commit,seconds,rows,source"),
+            "{cases}"
+        );
+        assert_eq!(
+            cases
+                .lines()
+                .filter(|l| l.contains(",2,") && l.ends_with(",computed"))
+                .count(),
+            2
+        );
+        let rows =
+            fif_report::Table::read_parquet(&dir.path().join("out/results/toy/case_rows.parquet"))
+                .unwrap();
+        assert_eq!(rows.str_column("case_id").unwrap(), ["c0", "c2"]);
+    }
+
+    #[test]
+    fn a_truncated_marker_is_rerun_not_read() {
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+        let dir = TestDir::new("runner-truncated");
+        let cfg = "cases = [0, 2]\nscale = 1.0\n";
+        run_toy(&dir, cfg, None);
+        let marker = resume::marker_path(&dir.path().join("out/state/toy"), "c2");
+        let text = std::fs::read_to_string(&marker).unwrap();
+        std::fs::write(&marker, &text[..text.len() - 8]).unwrap();
+        let n = computed_by(|| {
+            assert_eq!(counts(&run_toy(&dir, cfg, None)), [2, 1, 1, 0]);
+        });
+        assert_eq!(n, 1);
+    }
+
+    #[test]
+    fn duplicate_case_ids_are_refused() {
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+        let dir = TestDir::new("runner-duplicates");
+        let e = run::<Toy<1>>(&args(&dir, "cases = [3, 3]\nscale = 1.0\n", None, false))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("'c3'"), "{e}");
     }
 
     #[test]
     fn shards_store_rows_and_the_whole_run_picks_them_up() {
         let dir = TestDir::new("runner-shards");
-        let cfg = "cases = 5\nscale = 1.0\n";
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+        let cfg = "cases = [0, 1, 2, 3, 4]\nscale = 1.0\n";
         for index in 1..=2 {
             run_toy(&dir, cfg, Some(Shard { index, count: 2 }));
         }
         assert!(!dir.path().join("out/results/toy/summary.csv").exists());
         let whole = run_toy(&dir, cfg, None);
-        assert_eq!(whole["cases_resumed"].as_u64(), Some(5));
+        assert_eq!(counts(&whole), [5, 0, 5, 0]);
     }
 }

@@ -11,7 +11,38 @@ use super::cells::{Cell, cells};
 /// The table of `rows` (one record each). Every row must have the same fields with the same
 /// types; an empty slice is an error (it has no columns to name).
 pub fn table<R: Serialize>(rows: &[R]) -> Result<Table, HarnessError> {
-    let mut records = rows.iter().map(cells);
+    of_records(rows.iter().map(cells))
+}
+
+/// The table of `(case id, rows)` pairs: every row with a first column `case_id` naming its
+/// case (a row type with a field of that name is refused).
+pub fn tagged_table<'a, R: Serialize + 'a>(
+    cases: impl Iterator<Item = (&'a str, &'a [R])>,
+) -> Result<Table, HarnessError> {
+    of_records(cases.flat_map(|(id, rows)| {
+        rows.iter().map(move |r| {
+            let mut record = vec![(CASE_ID, Cell::Str(id.to_string()))];
+            for (name, cell) in cells(r)? {
+                if name == CASE_ID {
+                    return Err(HarnessError::Table(format!(
+                        "a row field is named `{CASE_ID}`, the column that names the case"
+                    )));
+                }
+                record.push((name, cell));
+            }
+            Ok(record)
+        })
+    }))
+}
+
+/// The column of [`tagged_table`] that names the case.
+pub const CASE_ID: &str = "case_id";
+
+type Record = Vec<(&'static str, Cell)>;
+
+fn of_records(
+    mut records: impl Iterator<Item = Result<Record, HarnessError>>,
+) -> Result<Table, HarnessError> {
     let first = records
         .next()
         .ok_or_else(|| HarnessError::Table("no rows to make a table of".into()))??;
@@ -109,6 +140,28 @@ mod tests {
         assert_eq!(med[0], 9.49);
         assert!(med[1].is_nan());
         assert_eq!(t.f64_column("n").unwrap(), [200.0, 50.0]);
+    }
+
+    #[test]
+    fn tagged_rows_name_their_case_in_the_first_column() {
+        let row = |map: &str, n| Row {
+            map: map.into(),
+            median_pct: 1.0,
+            n,
+            exact: true,
+        };
+        let a = [row("PC", 1), row("PC", 2)];
+        let b = [row("G-I-70", 3)];
+        let cases = [("c1", &a[..]), ("c2", &b[..])];
+        let t = tagged_table(cases.iter().map(|(id, r)| (*id, *r))).unwrap();
+        assert_eq!(t.str_column(CASE_ID).unwrap(), ["c1", "c1", "c2"]);
+        assert_eq!(t.f64_column("n").unwrap(), [1.0, 2.0, 3.0]);
+        #[derive(Serialize)]
+        struct Clash {
+            case_id: u64,
+        }
+        let clash = [Clash { case_id: 1 }];
+        assert!(tagged_table(std::iter::once(("c", &clash[..]))).is_err());
     }
 
     #[test]

@@ -19,7 +19,8 @@ pub fn worker_shard(shard: Shard, j: usize, workers: usize) -> Shard {
     }
 }
 
-/// `args` (without the program name) with every `--workers` and `--shard` option removed.
+/// `args` (without the program name) with every `--workers`, `--shard` and `--run-id` option
+/// removed.
 fn strip(args: &[String]) -> Vec<String> {
     let mut out = Vec::new();
     let mut skip = false;
@@ -28,19 +29,23 @@ fn strip(args: &[String]) -> Vec<String> {
             skip = false;
             continue;
         }
-        if a == "--workers" || a == "--shard" {
+        if a == "--workers" || a == "--shard" || a == "--run-id" {
             skip = true;
-        } else if !(a.starts_with("--workers=") || a.starts_with("--shard=")) {
+        } else if !(a.starts_with("--workers=")
+            || a.starts_with("--shard=")
+            || a.starts_with("--run-id="))
+        {
             out.push(a.clone());
         }
     }
     out
 }
 
-/// Runs `workers` copies of this binary over the shares of `shard` and waits for all of them;
-/// an error names the workers that failed. Each gets `OPENBLAS_NUM_THREADS` /
+/// Runs `workers` copies of this binary over the shares of `shard`, each told the run's id
+/// `run_id` (so that the markers they write count as computed by this run), and waits for all
+/// of them; an error names the workers that failed. Each gets `OPENBLAS_NUM_THREADS` /
 /// `OMP_NUM_THREADS` of its share of the cores unless they are set.
-pub fn run_workers(name: &str, shard: Shard, workers: usize) -> Result<()> {
+pub fn run_workers(name: &str, shard: Shard, workers: usize, run_id: &str) -> Result<()> {
     let exe = std::env::current_exe()
         .map_err(|e| HarnessError::Usage(format!("--workers: cannot find this binary: {e}")))?;
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -51,7 +56,11 @@ pub fn run_workers(name: &str, shard: Shard, workers: usize) -> Result<()> {
     for j in 1..=workers {
         let share = worker_shard(shard, j, workers);
         let mut cmd = Command::new(&exe);
-        cmd.args(&base).arg("--shard").arg(share.to_string());
+        cmd.args(&base)
+            .arg("--shard")
+            .arg(share.to_string())
+            .arg("--run-id")
+            .arg(run_id);
         for var in ["OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"] {
             if std::env::var_os(var).is_none() {
                 cmd.env(var, &threads);
@@ -111,7 +120,7 @@ mod tests {
     }
 
     #[test]
-    fn the_worker_command_line_drops_workers_and_shard() {
+    fn the_worker_command_line_drops_workers_shard_and_run_id() {
         let a: Vec<String> = [
             "--config",
             "c.toml",
@@ -123,6 +132,9 @@ mod tests {
             "--workers=4",
             "--shard",
             "2/2",
+            "--run-id",
+            "r",
+            "--run-id=s",
         ]
         .iter()
         .map(|s| s.to_string())

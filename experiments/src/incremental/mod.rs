@@ -67,6 +67,8 @@ pub fn of_kind<'a>(rows: &'a [Row], record: &'a str) -> impl Iterator<Item = &'a
 
 impl Experiment for Incremental {
     const NAME: &'static str = "incremental";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["conditions"];
     // Cases are timed (update vs rebuild): one at a time.
     const PARALLEL: bool = false;
     type Config = Config;

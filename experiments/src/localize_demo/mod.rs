@@ -88,6 +88,8 @@ fn queries() -> Vec<(&'static str, Pose)> {
 
 impl Experiment for LocalizeDemo {
     const NAME: &'static str = "localize_demo";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &[];
     const PARALLEL: bool = false;
     type Config = Config;
     type Case = String;

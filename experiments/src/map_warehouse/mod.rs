@@ -20,6 +20,8 @@ pub struct MapWarehouse;
 
 impl Experiment for MapWarehouse {
     const NAME: &'static str = "map_warehouse";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["conditions"];
     const PARALLEL: bool = false;
     type Config = Config;
     type Case = String;

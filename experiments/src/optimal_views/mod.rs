@@ -48,6 +48,8 @@ pub struct SummaryRow {
 
 impl Experiment for OptimalViews {
     const NAME: &'static str = "optimal_views";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["maps"];
     type Config = Config;
     type Case = String;
     type Row = Row;

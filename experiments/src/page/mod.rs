@@ -37,21 +37,18 @@ pub fn load(dir: &Path, exp: &str) -> Option<Table> {
 }
 
 /// The provenance line of `exp` (`run.json`): commit, machine, the time of the run that
-/// produced the data (`compute_s` where the harness recorded it), quick or not.
+/// produced the data (`compute_s` where the harness recorded it), quick or not, the
+/// experiment's revision, and which commits computed the rows when that is not the run's own
+/// commit alone (cases resumed from earlier runs), with the stale cases counted.
 pub fn run_line(dir: &Path, exp: &str) -> String {
-    let p = dir.join(exp).join("run.json");
+    let p = dir.join(exp).join(crate::layout::RUN_JSON);
     match std::fs::read_to_string(&p)
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
     {
         Some(v) => format!(
-            "_Run: git {}, {}, {:.0} s{}{}._",
-            v["git_revision"]
-                .as_str()
-                .unwrap_or("?")
-                .chars()
-                .take(12)
-                .collect::<String>(),
+            "_Run: git {}, {}, {:.0} s{}{}{}._",
+            short(v["git_revision"].as_str().unwrap_or("?")),
             v["machine"].as_str().unwrap_or("?"),
             v["compute_s"]
                 .as_f64()
@@ -62,6 +59,7 @@ pub fn run_line(dir: &Path, exp: &str) -> String {
             } else {
                 ""
             },
+            cases_clause(&v),
             match v["cases_adopted"].as_u64() {
                 Some(n) if n > 0 => format!(
                     "; {n} of {} cases adopted from an earlier run of a config that differs only \
@@ -73,6 +71,53 @@ pub fn run_line(dir: &Path, exp: &str) -> String {
         ),
         None => String::new(),
     }
+}
+
+/// The first 12 characters of a commit (with `-dirty` kept).
+fn short(commit: &str) -> String {
+    let dirty = commit.ends_with("-dirty");
+    let mut s: String = commit.chars().take(12).collect();
+    if dirty && !s.ends_with("-dirty") {
+        s.push_str("-dirty");
+    }
+    s
+}
+
+/// `; revision r, the rows of n cases computed by this run, m resumed (by a, b), k STALE` from
+/// a harness `run.json` (empty for one without a revision).
+fn cases_clause(v: &serde_json::Value) -> String {
+    let Some(revision) = v["revision"].as_u64() else {
+        return String::new();
+    };
+    let n = |k: &str| v[k].as_u64().unwrap_or(0);
+    let run = v["git_revision"].as_str().unwrap_or("?");
+    let by: Vec<String> = v["commits"]
+        .as_object()
+        .map(|o| {
+            o.iter()
+                .map(|(c, k)| format!("{} ({} cases)", short(c), k.as_u64().unwrap_or(0)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut s = format!(
+        "; revision {revision}, {} of {} cases computed by this run",
+        n("cases_computed"),
+        n("cases")
+    );
+    if n("cases_resumed") > 0 || by.len() > 1 || v["commits"].get(run).is_none() {
+        s.push_str(&format!(
+            ", {} read from earlier runs; rows computed by {}",
+            n("cases_resumed") + n("cases_stale"),
+            by.join(", ")
+        ));
+    }
+    if n("cases_stale") > 0 {
+        s.push_str(&format!(
+            "; **{} cases STALE** (computed at an older revision, read with --keep-stale)",
+            n("cases_stale")
+        ));
+    }
+    s
 }
 
 /// The verdict of a rule.

@@ -110,6 +110,8 @@ fn planner_cases(config: &Config, layout: &Layout, planner: &str) -> Result<Vec<
 
 impl Experiment for PlanEval {
     const NAME: &'static str = "plan_eval";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["planners"];
     const PARALLEL: bool = false;
     type Config = Config;
     type Case = Case;

@@ -135,6 +135,8 @@ pub struct Setup {
 
 impl Experiment for Precision {
     const NAME: &'static str = "precision";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["maps", "precisions", "planning.variants"];
     const PARALLEL: bool = false;
     type Config = Config;
     type Case = Case;

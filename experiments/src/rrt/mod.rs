@@ -60,6 +60,9 @@ pub struct MemoryRow {
 
 impl Experiment for Rrt {
     const NAME: &'static str = "rrt";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] =
+        &["maps", "seeds", "worlds.conditions", "worlds.landmark_sets"];
     type Config = Config;
     type Case = RunKey;
     type Row = Row;

@@ -26,6 +26,9 @@ pub struct Scaling;
 
 impl Experiment for Scaling {
     const NAME: &'static str = "scaling";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] =
+        &["maps", "landmark_counts", "lattice_subdivisions"];
     const PARALLEL: bool = false;
     type Config = Config;
     type Case = Case;

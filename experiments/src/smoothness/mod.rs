@@ -48,6 +48,8 @@ pub struct SummaryRow {
 
 impl Experiment for Smoothness {
     const NAME: &'static str = "smoothness";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["maps"];
     type Config = Config;
     type Case = String;
     type Row = Row;

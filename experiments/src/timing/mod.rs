@@ -28,6 +28,8 @@ pub struct Timing;
 
 impl Experiment for Timing {
     const NAME: &'static str = "timing";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["maps"];
     const PARALLEL: bool = false;
     type Config = Config;
     type Case = String;

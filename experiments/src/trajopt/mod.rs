@@ -55,6 +55,9 @@ pub struct IterRow {
 
 impl Experiment for TrajOpt {
     const NAME: &'static str = "trajopt";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] =
+        &["maps", "worlds.conditions", "worlds.landmark_sets"];
     type Config = Config;
     type Case = RunKey;
     type Row = Row;

@@ -21,6 +21,8 @@ pub struct VisibilityModels;
 
 impl Experiment for VisibilityModels {
     const NAME: &'static str = "visibility_models";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["gp_samples", "poly_orders"];
     type Config = Config;
     type Case = Fit;
     type Row = Row;
