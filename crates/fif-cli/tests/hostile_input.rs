@@ -990,3 +990,57 @@ fn every_shipped_malformed_input_is_refused_cleanly() {
     assert!(n >= 30, "only {n} malformed inputs shipped");
     assert!(!out.exists());
 }
+
+/// Issue 29, cause 2: the files a tool names itself (`fif render`'s images, `fif demo`'s four
+/// files) followed a symlink planted at their name and overwrote the file outside the output
+/// folder. Now the link is replaced by the output and its target is left alone.
+#[test]
+fn regression_tool_named_outputs_followed_planted_symlinks() {
+    let d = dir("planted");
+    let outside = d.file("outside.txt", "precious");
+    let poses = d.file("p.csv", "tx,ty,tz,qw,qx,qy,qz\n3,2.5,1.5,1,0,0,0\n");
+    let cam = d.file(
+        "cam.json",
+        r#"{"fx": 20, "fy": 20, "cx": 20, "cy": 15, "width": 40, "height": 30}"#,
+    );
+    let views = d.path("views");
+    let demo = d.path("demo");
+    for (folder, name) in [
+        (&views, "000000.png"),
+        (&demo, "eval.csv"),
+        (&demo, "field.fif"),
+    ] {
+        std::fs::create_dir_all(folder).unwrap();
+        std::os::unix::fs::symlink(&outside, folder.join(name)).unwrap();
+    }
+    let render = [
+        "render",
+        "--scene",
+        "room",
+        "--poses",
+        s(&poses),
+        "--camera",
+        s(&cam),
+        "--out",
+        s(&views),
+    ];
+    succeeds(&render);
+    succeeds(&[
+        "demo",
+        "--out",
+        s(&demo),
+        "--model",
+        "quad:0.5",
+        "--poses",
+        "20",
+    ]);
+    assert_eq!(std::fs::read_to_string(&outside).unwrap(), "precious");
+    for (folder, name) in [
+        (&views, "000000.png"),
+        (&demo, "eval.csv"),
+        (&demo, "field.fif"),
+    ] {
+        let m = std::fs::symlink_metadata(folder.join(name)).unwrap();
+        assert!(m.is_file(), "{name} is still a link");
+    }
+}

@@ -89,7 +89,7 @@ pub fn write_landmarks_csv(path: &Path, landmarks: &[ColmapLandmark]) -> Result<
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
     }
-    fif_core::io::write_atomic(path, s.as_bytes()).map_err(|e| io_err(path, e))
+    fif_core::io::write_atomic_own(path, s.as_bytes()).map_err(|e| io_err(path, e))
 }
 
 #[cfg(test)]

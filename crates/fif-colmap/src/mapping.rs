@@ -307,7 +307,7 @@ pub fn map_from_known_poses(
         colmap_seconds: t1.elapsed().as_secs_f64(),
     };
     let json = serde_json::to_string(&model).map_err(|e| io_err(dir, e))?;
-    fif_core::io::write_atomic(&dir.join("model.json"), json.as_bytes())
+    fif_core::io::write_atomic_own(&dir.join("model.json"), json.as_bytes())
         .map_err(|e| io_err(&dir.join("model.json"), e))?;
     Ok(model)
 }

@@ -11,6 +11,15 @@
 //! - A **symlink** is followed: the write goes to its target and the link stays.
 //! - A **non-regular file** (a FIFO, `/dev/null`, a terminal) is written to directly, streamed,
 //!   never renamed over. `-` is standard output.
+//!
+//! Those two rules are for names the user gave. A name the tool makes up itself (a resume
+//! marker, a table in a results folder, an image of `fif render`, the files of `fif demo`) is
+//! opened with [`AtomicFile::create_own`] / [`write_atomic_own`]: a symlink planted at it is
+//! replaced by the new file, never written through (its target is left alone), and a FIFO or
+//! device there is refused, so a planted name can neither redirect nor hang the write.
+//!
+//! A temporary's name is the target's name (cut to fit) with a random part: a target name of
+//! up to 255 bytes, the usual limit, can be written.
 //! - The target folder is checked when the file is created, so a caller that creates its output
 //!   first fails before a long computation, not after it.
 
@@ -109,7 +118,22 @@ fn temp_name(target: &Path) -> String {
     let name = target
         .file_name()
         .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    format!(".{name}.{key}.tmp")
+    format!(
+        ".{}.{key}.tmp",
+        prefix_within(&name, TEMP_NAME_MAX - key.len() - 6)
+    )
+}
+
+/// The longest file name a temporary may have (the common file systems' limit).
+const TEMP_NAME_MAX: usize = 255;
+
+/// The longest prefix of `s` of at most `max` bytes that ends on a character boundary.
+fn prefix_within(s: &str, max: usize) -> &str {
+    let mut end = s.len().min(max);
+    while !s.is_char_boundary(end) {
+        end -= 1;
+    }
+    &s[..end]
 }
 
 #[cfg(target_os = "linux")]
@@ -149,8 +173,8 @@ fn link_unnamed(_file: &File, _to: &Path) -> std::io::Result<()> {
 }
 
 impl AtomicFile {
-    /// Opens `path` for writing (see the module docs for what each kind of target gets).
-    /// Fails at once when the folder does not exist or cannot be written.
+    /// Opens `path`, a name the user gave, for writing (see the module docs for what each kind
+    /// of target gets). Fails at once when the folder does not exist or cannot be written.
     pub fn create(path: &Path) -> Result<Self> {
         let shown = path.display().to_string();
         if path.as_os_str() == "-" {
@@ -160,6 +184,26 @@ impl AtomicFile {
             });
         }
         let target = resolve_symlinks(path)?;
+        Self::create_at(shown, target)
+    }
+
+    /// Opens `path`, a name the tool made up itself, for writing: a symlink at it is replaced
+    /// (never written through), anything but a regular file or nothing there is refused.
+    /// Fails at once when the folder does not exist or cannot be written.
+    pub fn create_own(path: &Path) -> Result<Self> {
+        let shown = path.display().to_string();
+        match std::fs::symlink_metadata(path) {
+            Ok(m) if m.is_dir() => Err(io_err(&shown, "is a folder, not a file")),
+            Ok(m) if !(m.is_file() || m.file_type().is_symlink()) => Err(io_err(
+                &shown,
+                "is not a regular file (a FIFO or a device?): the tool names this file itself \
+                 and writes only regular files there; remove it",
+            )),
+            _ => Self::temp(shown, path.to_path_buf()),
+        }
+    }
+
+    fn create_at(shown: String, target: PathBuf) -> Result<Self> {
         match std::fs::metadata(&target) {
             Ok(m) if m.is_dir() => return Err(io_err(&shown, "is a folder, not a file")),
             Ok(m) if !m.is_file() => {
@@ -174,6 +218,11 @@ impl AtomicFile {
             }
             _ => {}
         }
+        Self::temp(shown, target)
+    }
+
+    /// A temporary beside `target`, renamed over it on commit.
+    fn temp(shown: String, target: PathBuf) -> Result<Self> {
         let dir = target
             .parent()
             .filter(|p| !p.as_os_str().is_empty())
@@ -284,9 +333,17 @@ impl Drop for AtomicFile {
     }
 }
 
-/// Writes `bytes` to `path` through an [`AtomicFile`].
+/// Writes `bytes` to `path`, a name the user gave, through an [`AtomicFile`].
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let mut f = AtomicFile::create(path)?;
+    write_all(AtomicFile::create(path)?, path, bytes)
+}
+
+/// Writes `bytes` to `path`, a name the tool made up, through [`AtomicFile::create_own`].
+pub fn write_atomic_own(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_all(AtomicFile::create_own(path)?, path, bytes)
+}
+
+fn write_all(mut f: AtomicFile, path: &Path, bytes: &[u8]) -> Result<()> {
     f.write_all(bytes)
         .map_err(|e| io_err(&path.display().to_string(), e))?;
     f.commit()
@@ -372,6 +429,54 @@ mod tests {
                 .file_type()
                 .is_char_device()
         );
+    }
+
+    /// A planted symlink at a name the tool made up is replaced, its target left alone; a FIFO
+    /// there is refused at once (writing into it would block until someone reads).
+    #[cfg(unix)]
+    #[test]
+    fn an_own_name_replaces_a_planted_symlink_and_refuses_a_fifo() {
+        let d = scratch("own");
+        let outside = d.join("outside.csv");
+        std::fs::write(&outside, "precious").unwrap();
+        std::fs::create_dir(d.join("out")).unwrap();
+        let link = d.join("out/summary.csv");
+        std::os::unix::fs::symlink(&outside, &link).unwrap();
+        write_atomic_own(&link, b"result").unwrap();
+        assert_eq!(std::fs::read_to_string(&outside).unwrap(), "precious");
+        assert!(std::fs::symlink_metadata(&link).unwrap().is_file());
+        assert_eq!(std::fs::read_to_string(&link).unwrap(), "result");
+        let fifo = d.join("out/marker.toml");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let e = write_atomic_own(&fifo, b"x").unwrap_err().to_string();
+            assert!(
+                e.contains("marker.toml") && e.contains("not a regular file"),
+                "{e}"
+            );
+        }
+        assert!(write_atomic_own(&d.join("out"), b"x").is_err());
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// A target name of 255 bytes (the usual limit) fits: its temporary's name is cut to fit.
+    #[test]
+    fn a_255_byte_name_can_be_written() {
+        let d = scratch("long");
+        for len in [200, 234, 250, 255] {
+            let name = format!(
+                "{}.csv",
+                "é".repeat((len - 4) / 2) + &"a".repeat((len - 4) % 2)
+            );
+            assert_eq!(name.len(), len);
+            let p = d.join(&name);
+            write_atomic(&p, b"x").unwrap();
+            write_atomic_own(&p, b"y").unwrap();
+            assert_eq!(std::fs::read_to_string(&p).unwrap(), "y");
+            assert!(temp_name(&p).len() <= TEMP_NAME_MAX, "{len}");
+        }
+        assert_eq!(entries(&d).len(), 4);
+        std::fs::remove_dir_all(&d).unwrap();
     }
 
     #[test]

@@ -20,7 +20,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-pub use crate::atomic::{AtomicFile, write_atomic};
+pub use crate::atomic::{AtomicFile, write_atomic, write_atomic_own};
 use crate::error::{FifError, Result};
 use crate::factor::FactorKind;
 use crate::field::{FactorScalar, Field, FieldProvenance, Lattice};

@@ -205,8 +205,9 @@ pub fn render(
 }
 
 /// Encodes with `f` into memory, then writes `path` through the workspace's one atomic writer
-/// ([`fif_core::io::write_atomic`]: temp file, fsync, rename), so an interrupted run never leaves
-/// a half-written image.
+/// ([`fif_core::io::write_atomic_own`]: temp file, fsync, rename), so an interrupted run never
+/// leaves a half-written image. Image names are made up by the tools (`fif render`'s
+/// `000001.png`, the mapping views): a symlink planted at one is replaced, not written through.
 fn write_atomic(
     path: &Path,
     f: impl FnOnce(&mut std::io::Cursor<Vec<u8>>) -> Result<(), RenderError>,
@@ -216,7 +217,7 @@ fn write_atomic(
     }
     let mut buf = std::io::Cursor::new(Vec::new());
     f(&mut buf)?;
-    fif_core::io::write_atomic(path, buf.get_ref())
+    fif_core::io::write_atomic_own(path, buf.get_ref())
         .map_err(|e| RenderError::Io(std::io::Error::other(e.to_string())))
 }
 

@@ -191,9 +191,10 @@ pub fn format_number(v: f64, digits: usize) -> String {
     }
 }
 
-/// Atomic write (temp file + rename) through the core's helper.
+/// Atomic write (temp file + rename) through the core's helper, of a file whose name the tool
+/// made up (a table or `run.json` in a results folder): a symlink there is replaced, not followed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    fif_core::io::write_atomic(path, bytes).map_err(|e| ReportError::Io {
+    fif_core::io::write_atomic_own(path, bytes).map_err(|e| ReportError::Io {
         path: path.display().to_string(),
         why: e.to_string(),
     })

@@ -286,15 +286,25 @@ fn write(path: &Path, text: &str) -> Result<(), FileError> {
 
 /// Writes a landmark CSV (atomically), full precision.
 pub fn write_landmarks(path: &Path, landmarks: &[Point3]) -> Result<(), FileError> {
+    write(path, &landmarks_csv(landmarks))
+}
+
+/// The text of a landmark CSV (`x,y,z`), full precision.
+pub fn landmarks_csv(landmarks: &[Point3]) -> String {
     let mut s = String::from("x,y,z\n");
     for p in landmarks {
         let _ = writeln!(s, "{},{},{}", p.x, p.y, p.z);
     }
-    write(path, &s)
+    s
 }
 
 /// Writes a pose CSV (atomically), full precision.
 pub fn write_poses(path: &Path, poses: &[Pose]) -> Result<(), FileError> {
+    write(path, &poses_csv(poses))
+}
+
+/// The text of a pose CSV (`tx,ty,tz,qw,qx,qy,qz`), full precision.
+pub fn poses_csv(poses: &[Pose]) -> String {
     let mut s = String::from("tx,ty,tz,qw,qx,qy,qz\n");
     for p in poses {
         let q = p.quaternion();
@@ -305,7 +315,7 @@ pub fn write_poses(path: &Path, poses: &[Pose]) -> Result<(), FileError> {
             t.x, t.y, t.z, q[0], q[1], q[2], q[3]
         );
     }
-    write(path, &s)
+    s
 }
 
 #[cfg(test)]

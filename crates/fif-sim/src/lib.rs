@@ -19,7 +19,9 @@ pub mod paper_setting;
 pub mod poses;
 pub mod threshold;
 
-pub use files::{FileError, read_landmarks, read_poses, write_landmarks, write_poses};
+pub use files::{
+    FileError, landmarks_csv, poses_csv, read_landmarks, read_poses, write_landmarks, write_poses,
+};
 pub use landmarks::{
     PAPER_FIELD_MAX, PAPER_FIELD_MIN, PAPER_LANDMARK_MAX, PAPER_LANDMARK_MIN, PAPER_RESOLUTION,
     paper_landmarks, uniform_box,

@@ -41,6 +41,11 @@ pub struct Args {
     /// stale. Without it a stale case is rerun.
     #[arg(long)]
     pub keep_stale: bool,
+    /// Compute nothing: make the tables and figures from the markers of runs under these output
+    /// roots (repeatable; e.g. one per `--shard`, each run with its own `--out`). Every case
+    /// must be there exactly once, under its current key and revision, or nothing is written.
+    #[arg(long, value_name = "ROOT", conflicts_with_all = ["shard", "only", "workers", "keep_stale"])]
+    pub merge: Vec<PathBuf>,
     /// The id of the run this process belongs to (set by `--workers` for its workers).
     #[arg(long, hide = true)]
     pub run_id: Option<String>,

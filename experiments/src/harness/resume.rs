@@ -240,7 +240,7 @@ pub fn store<R: Serialize + Clone>(
     })
     .map_err(|e| HarnessError::Table(format!("{}: {e}", path.display())))?;
     let text = header(&body) + &body;
-    fif_core::io::write_atomic(&path, text.as_bytes()).map_err(|e| io_error(&path, e))
+    fif_core::io::write_atomic_own(&path, text.as_bytes()).map_err(|e| io_error(&path, e))
 }
 
 #[cfg(test)]
@@ -360,6 +360,25 @@ mod tests {
             Lookup::Rejected(why) => assert!(why.contains("holds case 'c'"), "{why}"),
             other => panic!("a marker of case c was read as case d's: {other:?}"),
         }
+    }
+
+    /// The harness names markers itself: a symlink planted at a marker's name is replaced by
+    /// the marker, and the file it pointed to is left alone.
+    #[cfg(unix)]
+    #[test]
+    fn a_symlink_planted_at_a_marker_is_replaced_not_written_through() {
+        let dir = crate::testdir::TestDir::new("resume-symlink");
+        let outside = dir.path().join("outside.txt");
+        std::fs::write(&outside, "precious").unwrap();
+        let state = dir.path().join("state");
+        std::fs::create_dir_all(&state).unwrap();
+        std::os::unix::fs::symlink(&outside, marker_path(&state, "c")).unwrap();
+        store(&state, "c", "k", &stamp(1), &rows()).unwrap();
+        assert_eq!(std::fs::read_to_string(&outside).unwrap(), "precious");
+        assert!(matches!(
+            load::<Row>(&state, "c", "k", 1),
+            Lookup::Current(_)
+        ));
     }
 
     #[test]

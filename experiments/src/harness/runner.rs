@@ -66,9 +66,24 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     if args.workers > 1 {
         super::workers::run_workers(E::NAME, shard, usize::from(args.workers), &run_id)?;
     }
+    let merged: Vec<std::path::PathBuf> = args
+        .merge
+        .iter()
+        .map(|root| Layout::under(root).state(E::NAME))
+        .collect();
     let bar = crate::progress(chosen.len(), E::NAME);
     let one = |k: usize| -> Result<Outcome<E::Row>> {
         let key = key_of(k)?;
+        if !merged.is_empty() {
+            let (rows, stamp) = merged_case::<E::Row>(&merged, &ids[k], &key, E::REVISION)?;
+            bar.inc(1);
+            return Ok(Outcome {
+                key,
+                rows,
+                stamp,
+                source: Source::Resumed,
+            });
+        }
         let stored = match resume::load::<E::Row>(&state, &ids[k], &key, E::REVISION) {
             resume::Lookup::Current(s) if s.stamp.run == run_id => Some((s, Source::Computed)),
             resume::Lookup::Current(s) => Some((s, Source::Resumed)),
@@ -157,9 +172,59 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         resumed: count(Source::Resumed),
         stale: count(Source::Stale),
         commits: commits(&results),
+        merged_from: args.merge.iter().map(|p| p.display().to_string()).collect(),
         compute_s: results.iter().map(|r| r.stamp.seconds).sum(),
     };
     provenance.write(info, E::NAME, &layout, started)
+}
+
+/// The rows of `case_id` from the one marker among the state folders `dirs` (the shards being
+/// merged) that holds it under `key` at `revision`; an error when none does, when two do, or
+/// when one holds it stale or damaged.
+fn merged_case<R: serde::de::DeserializeOwned>(
+    dirs: &[std::path::PathBuf],
+    case_id: &str,
+    key: &str,
+    revision: u32,
+) -> Result<(Vec<R>, resume::Stamp)> {
+    let mut found: Option<(&std::path::Path, resume::Stored<R>)> = None;
+    for dir in dirs {
+        let refuse = |why: String| {
+            Err(HarnessError::Case {
+                case: case_id.to_string(),
+                why: format!("--merge {}: {why}", dir.display()),
+            })
+        };
+        match resume::load::<R>(dir, case_id, key, revision) {
+            resume::Lookup::Current(s) => {
+                if let Some((first, _)) = &found {
+                    return refuse(format!(
+                        "also in {} (a case must be in one shard)",
+                        first.display()
+                    ));
+                }
+                found = Some((dir, s));
+            }
+            resume::Lookup::Stale(s) => {
+                return refuse(format!(
+                    "computed at revision {} by {}, the code is at {}",
+                    s.stamp.revision, s.stamp.commit, revision
+                ));
+            }
+            resume::Lookup::Rejected(why) => return refuse(why),
+            resume::Lookup::Missing => {}
+        }
+    }
+    match found {
+        Some((_, s)) => Ok((s.rows, s.stamp)),
+        None => Err(HarnessError::Case {
+            case: case_id.to_string(),
+            why: format!(
+                "--merge: in none of the {} roots under its current key (not run, or run with another config)",
+                dirs.len()
+            ),
+        }),
+    }
 }
 
 /// A fresh run id: the time now (to the nanosecond) and this process's id.
@@ -349,13 +414,13 @@ fn write_outputs<E: Experiment>(rows: &[E::Row], ctx: &Ctx<'_, E>) -> Result<()>
         if let Some((file, digits)) = t.markdown {
             let md = t.table.to_markdown(digits);
             let path = dir.join(format!("{file}.md"));
-            fif_core::io::write_atomic(&path, md.as_bytes()).map_err(|e| io_error(&path, e))?;
+            fif_core::io::write_atomic_own(&path, md.as_bytes()).map_err(|e| io_error(&path, e))?;
             println!("{md}");
         }
     }
     for (file, text) in E::documents(rows, ctx)? {
         let path = dir.join(file);
-        fif_core::io::write_atomic(&path, text.as_bytes()).map_err(|e| io_error(&path, e))?;
+        fif_core::io::write_atomic_own(&path, text.as_bytes()).map_err(|e| io_error(&path, e))?;
         println!("{text}");
     }
     std::fs::create_dir_all(ctx.figures()).map_err(|e| io_error(ctx.figures(), e))?;
@@ -377,6 +442,8 @@ struct Provenance {
     stale: usize,
     /// Every commit that computed a row, with its number of cases.
     commits: Vec<(String, usize)>,
+    /// The output roots whose markers were merged (`--merge`); empty otherwise.
+    merged_from: Vec<String>,
     compute_s: f64,
 }
 
@@ -405,12 +472,13 @@ impl Provenance {
                 .map(|(c, n)| (c, n.into()))
                 .collect();
             o.insert("commits".into(), commits.into());
+            o.insert("merged_from".into(), self.merged_from.into());
             o.insert("compute_s".into(), self.compute_s.into());
         }
         let path = layout.run_json(name);
         let text =
             serde_json::to_string_pretty(&v).map_err(|e| HarnessError::Table(e.to_string()))?;
-        fif_core::io::write_atomic(&path, text.as_bytes()).map_err(|e| io_error(&path, e))
+        fif_core::io::write_atomic_own(&path, text.as_bytes()).map_err(|e| io_error(&path, e))
     }
 }
 
@@ -544,6 +612,7 @@ mod tests {
             shard,
             workers: 1,
             keep_stale,
+            merge: vec![],
             run_id: None,
         }
     }
@@ -660,6 +729,50 @@ mod tests {
             assert_eq!(counts(&run_toy(&dir, cfg, None)), [2, 1, 1, 0]);
         });
         assert_eq!(n, 1);
+    }
+
+    /// Three shards, each under its own output root, merged: the same summary as one whole run;
+    /// a case missing from the shards, or in two of them, is an error and writes nothing.
+    #[test]
+    fn shards_under_their_own_roots_merge_into_the_tables_of_one_run() {
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+        let dir = TestDir::new("runner-merge");
+        let cfg = "cases = [0, 1, 2, 3, 4, 5, 6]\nscale = 1.5\n";
+        let whole = TestDir::new("runner-merge-whole");
+        run_toy(&whole, cfg, None);
+        let roots: Vec<std::path::PathBuf> = (1..=3)
+            .map(|index| {
+                let mut a = args(&dir, cfg, Some(Shard { index, count: 3 }), false);
+                let root = dir.path().join(format!("shard-{index}"));
+                a.out = Some(root.clone());
+                run::<Toy<1>>(&a).unwrap();
+                root
+            })
+            .collect();
+        let merge = |roots: &[std::path::PathBuf]| {
+            let mut a = args(&dir, cfg, None, false);
+            a.merge = roots.to_vec();
+            run::<Toy<1>>(&a)
+        };
+        let n = computed_by(|| merge(&roots).unwrap());
+        assert_eq!(n, 0, "a merge computes nothing");
+        assert_eq!(summary(&dir), summary(&whole));
+        assert_eq!(counts(&run_json(&dir)), [7, 0, 7, 0]);
+        assert_eq!(
+            run_json(&dir)["merged_from"].as_array().map(Vec::len),
+            Some(3)
+        );
+        let e = merge(&roots[..2]).unwrap_err().to_string();
+        assert!(e.contains("in none of the 2 roots"), "{e}");
+        let twice = [roots.clone(), vec![roots[0].clone()]].concat();
+        let e = merge(&twice).unwrap_err().to_string();
+        assert!(e.contains("a case must be in one shard"), "{e}");
+        let e = {
+            let mut a = args(&dir, cfg, None, false);
+            a.merge = roots.clone();
+            run::<Toy<2>>(&a).unwrap_err().to_string()
+        };
+        assert!(e.contains("revision 1"), "{e}");
     }
 
     #[test]

@@ -92,7 +92,7 @@ pub fn run(cond_name: &str, config: &Config, layout: &Layout) -> Result<Vec<Row>
     // Where the model lives, for the localization of planned motions (plan_eval).
     let pointer = serde_json::json!({ "dir": model.dir, "key": model.key });
     let p = layout.model_pointer(cond_name);
-    fif_core::io::write_atomic(&p, pointer.to_string().as_bytes())
+    fif_core::io::write_atomic_own(&p, pointer.to_string().as_bytes())
         .map_err(|e| err(format!("{}: {e}", p.display())))?;
     Ok(rows)
 }

@@ -145,7 +145,7 @@ pub fn page(dir: &Path) -> Result<String, String> {
 /// Writes `dir/README.md`.
 pub fn write(dir: &Path) -> Result<(), String> {
     let text = page(dir)?;
-    fif_core::io::write_atomic(&dir.join("README.md"), text.as_bytes())
+    fif_core::io::write_atomic_own(&dir.join("README.md"), text.as_bytes())
         .map_err(|e| e.to_string())?;
     println!("wrote {}", dir.join("README.md").display());
     Ok(())

@@ -108,7 +108,7 @@ pub fn run(args: &Args) -> Result<(), String> {
             Ok(secs) => {
                 println!("[{}/{n}] {:<18} done in {secs:.1} s", k + 1, stage.name);
                 if !sharded {
-                    fif_core::io::write_atomic(&marker, key.as_bytes())
+                    fif_core::io::write_atomic_own(&marker, key.as_bytes())
                         .map_err(|e| e.to_string())?;
                 }
                 report.push((stage.name.into(), "ran".into(), secs));

@@ -154,12 +154,19 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
     super::eval::write_rows(&mut rows, &tri, &poses)?;
     // Everything is computed: now write the four files.
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", shown(&a.out)))?;
-    let err = |e: fif_core::FifError| e.to_string();
-    fif_sim::write_landmarks(&a.out.join("landmarks.csv"), &landmarks)
-        .map_err(|e| e.to_string())?;
-    fif_sim::write_poses(&a.out.join("poses.csv"), &poses).map_err(|e| e.to_string())?;
-    field.save(&a.out.join("field.fif")).map_err(err)?;
-    fif_core::io::write_atomic(&a.out.join("eval.csv"), &rows).map_err(err)?;
+    // The demo names these files itself: a symlink planted at one is replaced, not followed.
+    let files: [(&str, Vec<u8>); 4] = [
+        (
+            "landmarks.csv",
+            fif_sim::landmarks_csv(&landmarks).into_bytes(),
+        ),
+        ("poses.csv", fif_sim::poses_csv(&poses).into_bytes()),
+        ("field.fif", field.to_bytes()),
+        ("eval.csv", rows),
+    ];
+    for (name, bytes) in &files {
+        fif_core::io::write_atomic_own(&a.out.join(name), bytes).map_err(|e| e.to_string())?;
+    }
     println!(
         "wrote {}/{{landmarks.csv, poses.csv, field.fif, eval.csv}}",
         shown(&a.out)
