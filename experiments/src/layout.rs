@@ -12,6 +12,7 @@
 //! results/planning/                plan_eval: localization.*, views.*, failure_rates.*
 //! figures/                         PNG + SVG
 //! state/<experiment>/              resume markers (out/state/ for the repository root)
+//! cache/{fields,warehouse-map,room-map}/  built fields and COLMAP models (out/cache/ likewise)
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -33,6 +34,7 @@ pub struct Layout {
     results: PathBuf,
     figures: PathBuf,
     state: PathBuf,
+    cache: PathBuf,
 }
 
 /// The condition a run key without a condition folder belongs to (today's warehouse).
@@ -85,6 +87,7 @@ impl Layout {
             results: "results".into(),
             figures: "figures".into(),
             state: PathBuf::from("out").join("state"),
+            cache: PathBuf::from("out").join("cache"),
         }
     }
 
@@ -94,6 +97,7 @@ impl Layout {
             results: root.join("results"),
             figures: root.join("figures"),
             state: root.join("state"),
+            cache: root.join("cache"),
         }
     }
 
@@ -132,6 +136,13 @@ impl Layout {
     /// The provenance of `experiment`'s last whole run: `<results>/run.json`.
     pub fn run_json(&self, experiment: &str) -> PathBuf {
         self.results(experiment).join(RUN_JSON)
+    }
+
+    /// The cache of `what` (`fields`, `warehouse-map`, `room-map`): built fields and COLMAP
+    /// models, each file keyed by a hash of its inputs, under the output root (`out/cache/` for
+    /// the repository), so a quick run or another `--out` never shares the repository's.
+    pub fn cache(&self, what: &str) -> PathBuf {
+        self.cache.join(what)
     }
 
     /// The resume markers of `experiment`.

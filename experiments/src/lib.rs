@@ -12,6 +12,7 @@
 //! - shared helpers: map names in the paper's notation ([`MapName`]), statistics, progress.
 
 pub mod accuracy;
+pub mod analysis_plan;
 pub mod figure_names;
 pub mod harness;
 pub mod incremental;

@@ -300,6 +300,9 @@ pub struct MapBuildSpec {
     /// Seed of the threshold sets.
     pub seed: u64,
     /// Where built fields are cached (by a hash of everything they depend on); none: no cache.
+    /// Not a parameter (a config cannot set it): the planners' worlds put it in their output
+    /// root's cache (`Layout::cache`).
+    #[serde(skip)]
     pub cache_dir: Option<PathBuf>,
 }
 
@@ -319,7 +322,7 @@ impl Default for MapBuildSpec {
             threshold_depth: (1.0, 3.0),
             threshold_sets: 50,
             seed: 7,
-            cache_dir: Some(PathBuf::from("out/cache/fields")),
+            cache_dir: None,
         }
     }
 }

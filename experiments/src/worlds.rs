@@ -124,11 +124,15 @@ impl Worlds {
             s.allow_stand_in
                 .then_some((s.stand_in_landmarks, s.stand_in_seed)),
         )?;
-        let spec = self
-            .specs
-            .get(cond)
-            .ok_or_else(|| format!("no build spec for condition '{cond}'"))?;
-        let maps = build_planning_maps(&world, &self.variants, spec, &|m| {
+        let spec = MapBuildSpec {
+            cache_dir: Some(self.layout.cache("fields")),
+            ..self
+                .specs
+                .get(cond)
+                .ok_or_else(|| format!("no build spec for condition '{cond}'"))?
+                .clone()
+        };
+        let maps = build_planning_maps(&world, &self.variants, &spec, &|m| {
             println!("[{cond} / {landmarks}] {m}")
         })?;
         Ok(Arc::new(WorldMaps { world, maps }))

@@ -194,3 +194,44 @@ fn a_bad_config_is_one_clear_error() {
         !out.status.success() && String::from_utf8_lossy(&out.stderr).contains("missing field")
     );
 }
+
+/// Issue 25, item 2 at the harness level: the quick accuracy and smoothness runs as three
+/// shards, each under its own output root, then merged (`--merge`), give byte-identical
+/// summaries to one whole run; the merged `run.json` counts every case as read, none computed.
+#[test]
+fn three_shards_under_their_own_roots_merge_into_the_whole_runs_summary() {
+    let root = TempDir::new("merge");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    for (bin, name) in [
+        (env!("CARGO_BIN_EXE_accuracy"), "accuracy"),
+        (env!("CARGO_BIN_EXE_smoothness"), "smoothness"),
+    ] {
+        let (whole, merged) = (root.0.join("whole"), root.0.join("merged"));
+        let cfg = config(name);
+        let base = ["--quick", "--config", cfg.as_str()];
+        run(bin, &[&base[..], &["--out", &s(&whole)]].concat());
+        let mut merge: Vec<String> = base.iter().map(|a| a.to_string()).collect();
+        merge.extend(["--out".into(), s(&merged)]);
+        for i in 1..=3 {
+            let shard = root.0.join(format!("{name}-shard-{i}"));
+            let sh = format!("{i}/3");
+            run(
+                bin,
+                &[&base[..], &["--shard", &sh, "--out", &s(&shard)]].concat(),
+            );
+            merge.extend(["--merge".into(), s(&shard)]);
+        }
+        let merge: Vec<&str> = merge.iter().map(String::as_str).collect();
+        run(bin, &merge);
+        let read = |r: &Path, f: &str| std::fs::read(r.join("results").join(name).join(f)).unwrap();
+        assert_eq!(
+            read(&whole, "summary.csv"),
+            read(&merged, "summary.csv"),
+            "{name}: merged summary differs from the whole run's"
+        );
+        let info: serde_json::Value = serde_json::from_slice(&read(&merged, "run.json")).unwrap();
+        assert_eq!(info["cases_computed"], 0, "{name}: {info}");
+        assert_eq!(info["cases_resumed"], info["cases"], "{name}: {info}");
+        assert_eq!(info["merged_from"].as_array().map(Vec::len), Some(3));
+    }
+}

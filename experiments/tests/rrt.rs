@@ -15,22 +15,17 @@ impl Drop for Root {
 }
 
 /// A temp root with the shipped config of `name` and its quick overlay, with stand-ins allowed
-/// (or not) and the field cache inside the root.
+/// (or not); the field cache is the output root's (`Layout::cache`).
 fn make_root(name: &str, stand_in: bool) -> (Root, PathBuf) {
     let root =
         std::env::temp_dir().join(format!("fif-exp-{name}-{}-{stand_in}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     std::fs::create_dir_all(&root).unwrap();
     let text = std::fs::read_to_string(format!("config/{name}.toml")).unwrap();
-    let text = text
-        .replace(
-            "allow_stand_in = false",
-            &format!("allow_stand_in = {stand_in}"),
-        )
-        .replace(
-            "cache_dir = \"out/cache/fields\"",
-            &format!("cache_dir = \"{}\"", root.join("cache").display()),
-        );
+    let text = text.replace(
+        "allow_stand_in = false",
+        &format!("allow_stand_in = {stand_in}"),
+    );
     let cfg = root.join(format!("{name}.toml"));
     std::fs::write(&cfg, text).unwrap();
     std::fs::copy(

@@ -34,7 +34,6 @@ pub use figure::{
     Arrow, Series, box_plot, cumulative, line_chart, line_charts, quiver, quiver_plot,
 };
 pub use loglog::{LogLine, LogLogFigure, LogLogPanel, loglog_figure};
-pub use provenance::RunInfo;
 pub use table::Table;
 
 /// Errors of the reporting crate, naming the file concerned.

@@ -6,6 +6,7 @@ use clap::Parser;
 
 use super::cli::Args;
 use super::error::io_error;
+use super::provenance::RunRecord;
 use super::shard::Shard;
 use super::{Ctx, Experiment, HarnessError, Result, config, resume};
 use crate::layout::Layout;
@@ -27,9 +28,7 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     let started = Instant::now();
     let config_path = args.config_path(E::NAME);
     let loaded = config::load::<E::Config>(&config_path, args.quick, &args.set)?;
-    // The commit is read now: a commit made while the cases run must not be recorded as the
-    // code that ran them.
-    let info = fif_report::RunInfo::start(E::NAME, &loaded.config, 0, args.quick);
+    let mut record = RunRecord::start(E::NAME, &loaded.config, args.quick);
     let layout = match (&args.out, args.quick) {
         (Some(root), _) => Layout::under(root),
         (None, true) => Layout::quick(),
@@ -39,113 +38,37 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     let cases = E::cases_at(&loaded.config, &layout)?;
     let ids: Vec<String> = cases.iter().map(E::case_id).collect();
     refuse_duplicates(&ids)?;
-    for o in &args.only {
-        if !ids.iter().any(|id| picks(o, id)) {
-            return Err(HarnessError::Usage(format!(
-                "--only: no case '{o}' (cases: {})",
-                ids.join(", ")
-            )));
-        }
-    }
     let shard = args.shard.unwrap_or(Shard::ALL);
-    let chosen: Vec<usize> = (0..cases.len())
-        .filter(|&k| {
-            shard.takes(k) && (args.only.is_empty() || args.only.iter().any(|o| picks(o, &ids[k])))
-        })
-        .collect();
-    let state = layout.state(E::NAME);
-    let shared = resume::shared_config(&loaded.toml, E::CASE_LISTS)?;
-    // The key names the inputs by their paths under the run's output root.
-    let key_of = |k: usize| {
-        resume::case_key(
-            &resume::with_inputs(&shared, &E::case_inputs(&cases[k], &layout)),
-            &cases[k],
-        )
+    let chosen = chosen_cases(args, shard, &ids)?;
+    let runner = CaseRunner {
+        cases: &cases,
+        ids: &ids,
+        ctx: &ctx,
+        keep_stale: args.keep_stale,
+        state: layout.state(E::NAME),
+        merged: args
+            .merge
+            .iter()
+            .map(|root| Layout::under(root).state(E::NAME))
+            .collect(),
+        shared: resume::shared_config(&loaded.toml, E::CASE_LISTS)?,
+        run_id: args.run_id.clone().unwrap_or_else(new_run_id),
+        commit: record.git_revision.clone(),
+        bar: crate::progress(chosen.len(), E::NAME),
     };
-    let run_id = args.run_id.clone().unwrap_or_else(new_run_id);
     if args.workers > 1 {
-        super::workers::run_workers(E::NAME, shard, usize::from(args.workers), &run_id)?;
+        let workers = usize::from(args.workers);
+        super::workers::run_workers(E::NAME, shard, workers, &runner.run_id)?;
     }
-    let merged: Vec<std::path::PathBuf> = args
-        .merge
-        .iter()
-        .map(|root| Layout::under(root).state(E::NAME))
-        .collect();
-    let bar = crate::progress(chosen.len(), E::NAME);
-    let one = |k: usize| -> Result<Outcome<E::Row>> {
-        let key = key_of(k)?;
-        if !merged.is_empty() {
-            let (rows, stamp) = merged_case::<E::Row>(&merged, &ids[k], &key, E::REVISION)?;
-            bar.inc(1);
-            return Ok(Outcome {
-                key,
-                rows,
-                stamp,
-                source: Source::Resumed,
-            });
-        }
-        let stored = match resume::load::<E::Row>(&state, &ids[k], &key, E::REVISION) {
-            resume::Lookup::Current(s) if s.stamp.run == run_id => Some((s, Source::Computed)),
-            resume::Lookup::Current(s) => Some((s, Source::Resumed)),
-            resume::Lookup::Stale(s) if args.keep_stale => Some((s, Source::Stale)),
-            resume::Lookup::Stale(s) => {
-                bar.println(format!(
-                    "{}: case {}: its marker is of revision {} (computed by {}), the code's is {}: rerun",
-                    E::NAME,
-                    ids[k],
-                    s.stamp.revision,
-                    s.stamp.commit,
-                    E::REVISION
-                ));
-                None
-            }
-            resume::Lookup::Rejected(why) => {
-                bar.println(format!(
-                    "{}: case {}: not a result: {why}: rerun",
-                    E::NAME,
-                    ids[k]
-                ));
-                None
-            }
-            resume::Lookup::Missing => None,
-        };
-        let out = match stored {
-            Some((s, source)) => Outcome {
-                key,
-                rows: s.rows,
-                stamp: s.stamp,
-                source,
-            },
-            None => {
-                let t = Instant::now();
-                let rows = E::run(&cases[k], &ctx).map_err(|e| HarnessError::Case {
-                    case: ids[k].clone(),
-                    why: e.to_string(),
-                })?;
-                let stamp = resume::Stamp {
-                    revision: E::REVISION,
-                    commit: info.git_revision.clone(),
-                    run: run_id.clone(),
-                    seconds: t.elapsed().as_secs_f64(),
-                };
-                resume::store(&state, &ids[k], &key, &stamp, &rows)?;
-                Outcome {
-                    key,
-                    rows,
-                    stamp,
-                    source: Source::Computed,
-                }
-            }
-        };
-        bar.inc(1);
-        Ok(out)
-    };
     let results: Vec<Outcome<E::Row>> = if E::PARALLEL {
-        run_parallel(&chosen, &one)?
+        run_parallel(&chosen, &|k| runner.outcome(k))?
     } else {
-        chosen.iter().map(|&k| one(k)).collect::<Result<_>>()?
+        chosen
+            .iter()
+            .map(|&k| runner.outcome(k))
+            .collect::<Result<_>>()?
     };
-    bar.finish_and_clear();
+    runner.bar.finish_and_clear();
     let count = |s: Source| results.iter().filter(|r| r.source == s).count();
     if !shard.is_all() || !args.only.is_empty() {
         println!(
@@ -156,26 +79,145 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
             count(Source::Computed),
             count(Source::Resumed),
             count(Source::Stale),
-            state.display()
+            runner.state.display()
         );
         return Ok(());
     }
     let all_rows: Vec<E::Row> = results.iter().flat_map(|r| r.rows.clone()).collect();
     write_outputs::<E>(&all_rows, &ctx)?;
     write_case_records::<E>(&ids, &results, &layout)?;
-    let provenance = Provenance {
-        config_file: config_path.display().to_string(),
-        overlay: loaded.overlay.map(|p| p.display().to_string()),
-        revision: E::REVISION,
-        cases: cases.len(),
-        computed: count(Source::Computed),
-        resumed: count(Source::Resumed),
-        stale: count(Source::Stale),
-        commits: commits(&results),
-        merged_from: args.merge.iter().map(|p| p.display().to_string()).collect(),
-        compute_s: results.iter().map(|r| r.stamp.seconds).sum(),
-    };
-    provenance.write(info, E::NAME, &layout, started)
+    record.config_file = config_path.display().to_string();
+    record.quick_overlay = loaded.overlay.map(|p| p.display().to_string());
+    record.revision = Some(E::REVISION);
+    record.cases = cases.len();
+    record.cases_computed = count(Source::Computed);
+    record.cases_resumed = count(Source::Resumed);
+    record.cases_stale = count(Source::Stale);
+    record.commits = commits(&results);
+    record.merged_from = args.merge.iter().map(|p| p.display().to_string()).collect();
+    record.compute_s = Some(results.iter().map(|r| r.stamp.seconds).sum());
+    record.duration_s = started.elapsed().as_secs_f64();
+    record.write(&layout.run_json(E::NAME))
+}
+
+/// The positions of the cases `args` picks (`--only`, an unknown entry refused) in `shard`.
+fn chosen_cases(args: &Args, shard: Shard, ids: &[String]) -> Result<Vec<usize>> {
+    for o in &args.only {
+        if !ids.iter().any(|id| picks(o, id)) {
+            return Err(HarnessError::Usage(format!(
+                "--only: no case '{o}' (cases: {})",
+                ids.join(", ")
+            )));
+        }
+    }
+    Ok((0..ids.len())
+        .filter(|&k| {
+            shard.takes(k) && (args.only.is_empty() || args.only.iter().any(|o| picks(o, &ids[k])))
+        })
+        .collect())
+}
+
+/// What finding or computing one case needs.
+struct CaseRunner<'a, E: Experiment> {
+    cases: &'a [E::Case],
+    ids: &'a [String],
+    ctx: &'a Ctx<'a, E>,
+    keep_stale: bool,
+    /// This run's markers.
+    state: std::path::PathBuf,
+    /// The state folders of the shards being merged (`--merge`); empty otherwise.
+    merged: Vec<std::path::PathBuf>,
+    /// The config every case reads (without the case lists).
+    shared: String,
+    run_id: String,
+    commit: String,
+    bar: indicatif::ProgressBar,
+}
+
+impl<E: Experiment> CaseRunner<'_, E> {
+    /// The key of case `k`: what it reads. The inputs are named by their paths under the run's
+    /// output root.
+    fn key(&self, k: usize) -> Result<String> {
+        let inputs = E::case_inputs(&self.cases[k], self.ctx.layout);
+        resume::case_key(&resume::with_inputs(&self.shared, &inputs), &self.cases[k])
+    }
+
+    /// Case `k`'s rows: merged from the shards, read from its marker, or computed.
+    fn outcome(&self, k: usize) -> Result<Outcome<E::Row>> {
+        let key = self.key(k)?;
+        let out = if !self.merged.is_empty() {
+            let (rows, stamp) = merged_case(&self.merged, &self.ids[k], &key, E::REVISION)?;
+            Outcome {
+                key,
+                rows,
+                stamp,
+                source: Source::Resumed,
+            }
+        } else {
+            match self.stored(k, &key) {
+                Some((s, source)) => Outcome {
+                    key,
+                    rows: s.rows,
+                    stamp: s.stamp,
+                    source,
+                },
+                None => self.compute(k, key)?,
+            }
+        };
+        self.bar.inc(1);
+        Ok(out)
+    }
+
+    /// The rows of case `k`'s marker when they are its result, and where they came from; None
+    /// (the case must run) otherwise, saying why a marker that was there is not used.
+    fn stored(&self, k: usize, key: &str) -> Option<(resume::Stored<E::Row>, Source)> {
+        let id = &self.ids[k];
+        match resume::load::<E::Row>(&self.state, id, key, E::REVISION) {
+            resume::Lookup::Current(s) if s.stamp.run == self.run_id => Some((s, Source::Computed)),
+            resume::Lookup::Current(s) => Some((s, Source::Resumed)),
+            resume::Lookup::Stale(s) if self.keep_stale => Some((s, Source::Stale)),
+            resume::Lookup::Stale(s) => {
+                self.bar.println(format!(
+                    "{}: case {id}: its marker is of revision {} (computed by {}), the code's is {}: rerun",
+                    E::NAME,
+                    s.stamp.revision,
+                    s.stamp.commit,
+                    E::REVISION
+                ));
+                None
+            }
+            resume::Lookup::Rejected(why) => {
+                self.bar.println(format!(
+                    "{}: case {id}: not a result: {why}: rerun",
+                    E::NAME
+                ));
+                None
+            }
+            resume::Lookup::Missing => None,
+        }
+    }
+
+    /// Runs case `k` and stores its marker under `key`.
+    fn compute(&self, k: usize, key: String) -> Result<Outcome<E::Row>> {
+        let t = Instant::now();
+        let rows = E::run(&self.cases[k], self.ctx).map_err(|e| HarnessError::Case {
+            case: self.ids[k].clone(),
+            why: e.to_string(),
+        })?;
+        let stamp = resume::Stamp {
+            revision: E::REVISION,
+            commit: self.commit.clone(),
+            run: self.run_id.clone(),
+            seconds: t.elapsed().as_secs_f64(),
+        };
+        resume::store(&self.state, &self.ids[k], &key, &stamp, &rows)?;
+        Ok(Outcome {
+            key,
+            rows,
+            stamp,
+            source: Source::Computed,
+        })
+    }
 }
 
 /// The rows of `case_id` from the one marker among the state folders `dirs` (the shards being
@@ -318,14 +360,11 @@ fn write_case_records<E: Experiment>(
     Ok(())
 }
 
-/// Every commit that computed a row of `results`, with its number of cases, in first-seen order.
-fn commits<R>(results: &[Outcome<R>]) -> Vec<(String, usize)> {
-    let mut out: Vec<(String, usize)> = Vec::new();
+/// Every commit that computed a row of `results`, with its number of cases.
+fn commits<R>(results: &[Outcome<R>]) -> std::collections::BTreeMap<String, usize> {
+    let mut out = std::collections::BTreeMap::new();
     for r in results {
-        match out.iter_mut().find(|(c, _)| *c == r.stamp.commit) {
-            Some((_, n)) => *n += 1,
-            None => out.push((r.stamp.commit.clone(), 1)),
-        }
+        *out.entry(r.stamp.commit.clone()).or_insert(0) += 1;
     }
     out
 }
@@ -425,61 +464,6 @@ fn write_outputs<E: Experiment>(rows: &[E::Row], ctx: &Ctx<'_, E>) -> Result<()>
     }
     std::fs::create_dir_all(ctx.figures()).map_err(|e| io_error(ctx.figures(), e))?;
     E::figures(rows, ctx)
-}
-
-/// What `run.json` records besides fif-report's [`fif_report::RunInfo`] fields.
-struct Provenance {
-    config_file: String,
-    overlay: Option<String>,
-    /// The experiment's revision when the tables were made.
-    revision: u32,
-    cases: usize,
-    /// Cases computed by this run.
-    computed: usize,
-    /// Cases read from markers of earlier runs at the current revision.
-    resumed: usize,
-    /// Cases read from markers of another revision (`--keep-stale`).
-    stale: usize,
-    /// Every commit that computed a row, with its number of cases.
-    commits: Vec<(String, usize)>,
-    /// The output roots whose markers were merged (`--merge`); empty otherwise.
-    merged_from: Vec<String>,
-    compute_s: f64,
-}
-
-impl Provenance {
-    fn write(
-        self,
-        mut info: fif_report::RunInfo,
-        name: &str,
-        layout: &Layout,
-        started: Instant,
-    ) -> Result<()> {
-        info.duration_s = started.elapsed().as_secs_f64();
-        let mut v = serde_json::to_value(&info).map_err(|e| HarnessError::Table(e.to_string()))?;
-        if let Some(o) = v.as_object_mut() {
-            o.remove("seed");
-            o.insert("config_file".into(), self.config_file.into());
-            o.insert("quick_overlay".into(), self.overlay.into());
-            o.insert("revision".into(), self.revision.into());
-            o.insert("cases".into(), self.cases.into());
-            o.insert("cases_computed".into(), self.computed.into());
-            o.insert("cases_resumed".into(), self.resumed.into());
-            o.insert("cases_stale".into(), self.stale.into());
-            let commits: serde_json::Map<String, serde_json::Value> = self
-                .commits
-                .into_iter()
-                .map(|(c, n)| (c, n.into()))
-                .collect();
-            o.insert("commits".into(), commits.into());
-            o.insert("merged_from".into(), self.merged_from.into());
-            o.insert("compute_s".into(), self.compute_s.into());
-        }
-        let path = layout.run_json(name);
-        let text =
-            serde_json::to_string_pretty(&v).map_err(|e| HarnessError::Table(e.to_string()))?;
-        fif_core::io::write_atomic_own(&path, text.as_bytes()).map_err(|e| io_error(&path, e))
-    }
 }
 
 #[cfg(test)]

@@ -2,8 +2,6 @@
 //! known poses, renders new views (and one facing the plain wall), registers them, and tables the
 //! registration, inliers and pose errors per view. One case (the room).
 
-use std::path::PathBuf;
-
 use fif_colmap::mapping::heading_pose;
 use fif_colmap::{
     LandmarkFilter, MappingConfig, RegistrationOptions, exploration_poses, localize_views,
@@ -26,8 +24,6 @@ pub struct Config {
     pub scene_seed: u64,
     /// Seed of the COLMAP bridge.
     pub colmap_seed: u64,
-    /// Where the room's model is cached.
-    pub cache_dir: PathBuf,
     /// The survey and COLMAP's mapping.
     pub mapping: MappingConfig,
     /// The registration of the new views.
@@ -127,7 +123,7 @@ impl Experiment for LocalizeDemo {
             &poses,
             &camera,
             &cfg.mapping,
-            &cfg.cache_dir,
+            &ctx.layout.cache("room-map"),
             &|s| println!("  {s}"),
         )
         .map_err(err)?;

@@ -1,7 +1,5 @@
 //! The parameters of the warehouse mapping (`experiments/config/map_warehouse.toml`).
 
-use std::path::PathBuf;
-
 use fif_colmap::{LandmarkFilter, MappingConfig};
 use fif_scene::SurveyConfig;
 use serde::{Deserialize, Serialize};
@@ -19,8 +17,6 @@ pub struct Config {
     pub conditions: Vec<String>,
     /// Landmark sets to export (`r<px>-a<deg>`: the paper's r2-a20 and r1-a30).
     pub filters: Vec<String>,
-    /// Where COLMAP models are cached (by a key of their inputs).
-    pub cache_dir: PathBuf,
     /// Seed of the COLMAP bridge.
     pub colmap_seed: u64,
     /// COLMAP's mapping (features, pairs, threads) and the dense condition's survey grid

@@ -3,8 +3,8 @@
 //! landmarks in its Unreal warehouse) exported for the planners; a summary of the counts and
 //! mapping times and the top view of the landmarks (Fig. `exp_mapping`) per condition.
 //!
-//! Models are cached under `cache_dir/<condition>` by a key of their inputs: a rerun (or another
-//! output root) reuses them.
+//! Models are cached under the output root's `cache/warehouse-map/<condition>` (`Layout::cache`)
+//! by a key of their inputs: a rerun under the same root reuses them.
 
 mod config;
 mod figures;

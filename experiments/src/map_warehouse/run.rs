@@ -70,7 +70,7 @@ pub fn run(cond_name: &str, config: &Config, layout: &Layout) -> Result<Vec<Row>
         &poses,
         &PinholeCamera::default(),
         &config.mapping,
-        &config.cache_dir.join(cond_name),
+        &layout.cache("warehouse-map").join(cond_name),
         &|s| println!("  [{cond_name}] {s}"),
     )
     .map_err(err)?;

@@ -7,9 +7,12 @@ pub mod highlights;
 mod ompl;
 mod planning;
 
+use std::fmt::Write as _;
 use std::path::Path;
 
 use fif_report::Table;
+
+use crate::harness::provenance::RunRecord;
 
 /// A section of the page: made from the results folder.
 pub type Section = fn(&Path) -> Result<String, String>;
@@ -39,38 +42,57 @@ pub fn load(dir: &Path, exp: &str) -> Option<Table> {
 /// The provenance line of `exp` (`run.json`): commit, machine, the time of the run that
 /// produced the data (`compute_s` where the harness recorded it), quick or not, the
 /// experiment's revision, and which commits computed the rows when that is not the run's own
-/// commit alone (cases resumed from earlier runs), with the stale cases counted.
+/// commit alone (cases resumed from earlier runs), with the stale and adopted cases counted.
 pub fn run_line(dir: &Path, exp: &str) -> String {
-    let p = dir.join(exp).join(crate::layout::RUN_JSON);
-    match std::fs::read_to_string(&p)
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-    {
-        Some(v) => format!(
-            "_Run: git {}, {}, {:.0} s{}{}{}._",
-            short(v["git_revision"].as_str().unwrap_or("?")),
-            v["machine"].as_str().unwrap_or("?"),
-            v["compute_s"]
-                .as_f64()
-                .or(v["duration_s"].as_f64())
-                .unwrap_or(0.0),
-            if v["quick"].as_bool().unwrap_or(false) {
-                ", QUICK run (CI settings: fewer poses and maps)"
-            } else {
-                ""
-            },
-            cases_clause(&v),
-            match v["cases_adopted"].as_u64() {
-                Some(n) if n > 0 => format!(
-                    "; {n} of {} cases adopted from an earlier run of a config that differs only \
-                     where they do not read it (their markers name it; the seconds are theirs)",
-                    v["cases"].as_u64().unwrap_or(0)
-                ),
-                _ => String::new(),
-            }
-        ),
-        None => String::new(),
+    let Some(r) = RunRecord::read(&dir.join(exp).join(crate::layout::RUN_JSON)) else {
+        return String::new();
+    };
+    let mut s = format!(
+        "_Run: git {}, {}, {:.0} s",
+        short(&r.git_revision),
+        r.machine,
+        r.compute_s.unwrap_or(r.duration_s)
+    );
+    if r.quick {
+        s.push_str(", QUICK run (CI settings: fewer poses and maps)");
     }
+    if let Some(revision) = r.revision {
+        let _ = write!(
+            s,
+            "; revision {revision}, {} of {} cases computed by this run",
+            r.cases_computed, r.cases
+        );
+        if r.cases_read() > 0 || !r.commits.keys().eq([&r.git_revision]) {
+            let by: Vec<String> = r
+                .commits
+                .iter()
+                .map(|(c, n)| format!("{} ({n} cases)", short(c)))
+                .collect();
+            let _ = write!(
+                s,
+                ", {} read from earlier runs; rows computed by {}",
+                r.cases_read(),
+                by.join(", ")
+            );
+        }
+    }
+    if r.cases_stale > 0 {
+        let _ = write!(
+            s,
+            "; **{} cases STALE** (computed at an older revision, read with --keep-stale)",
+            r.cases_stale
+        );
+    }
+    if r.cases_adopted > 0 {
+        let _ = write!(
+            s,
+            "; {} of {} cases adopted from an earlier run of a config that differs only where \
+             they do not read it (their markers name it; the seconds are theirs)",
+            r.cases_adopted, r.cases
+        );
+    }
+    s.push_str("._");
+    s
 }
 
 /// The first 12 characters of a commit (with `-dirty` kept).
@@ -79,43 +101,6 @@ fn short(commit: &str) -> String {
     let mut s: String = commit.chars().take(12).collect();
     if dirty && !s.ends_with("-dirty") {
         s.push_str("-dirty");
-    }
-    s
-}
-
-/// `; revision r, the rows of n cases computed by this run, m resumed (by a, b), k STALE` from
-/// a harness `run.json` (empty for one without a revision).
-fn cases_clause(v: &serde_json::Value) -> String {
-    let Some(revision) = v["revision"].as_u64() else {
-        return String::new();
-    };
-    let n = |k: &str| v[k].as_u64().unwrap_or(0);
-    let run = v["git_revision"].as_str().unwrap_or("?");
-    let by: Vec<String> = v["commits"]
-        .as_object()
-        .map(|o| {
-            o.iter()
-                .map(|(c, k)| format!("{} ({} cases)", short(c), k.as_u64().unwrap_or(0)))
-                .collect()
-        })
-        .unwrap_or_default();
-    let mut s = format!(
-        "; revision {revision}, {} of {} cases computed by this run",
-        n("cases_computed"),
-        n("cases")
-    );
-    if n("cases_resumed") > 0 || by.len() > 1 || v["commits"].get(run).is_none() {
-        s.push_str(&format!(
-            ", {} read from earlier runs; rows computed by {}",
-            n("cases_resumed") + n("cases_stale"),
-            by.join(", ")
-        ));
-    }
-    if n("cases_stale") > 0 {
-        s.push_str(&format!(
-            "; **{} cases STALE** (computed at an older revision, read with --keep-stale)",
-            n("cases_stale")
-        ));
     }
     s
 }

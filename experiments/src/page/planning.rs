@@ -92,6 +92,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
          0.5 m / 10 deg. RRT* views: the path's vertices and states at most 4 m apart between them.\n\
          Pipeline: `just map-warehouse`, `just rrt`, `just trajopt`, `just plan-eval`.\n\n",
     );
+    analysis_plan(&mut s)?;
     warehouse(dir, &mut s);
     calibration(dir, &mut s);
     let Some(runs) = load_runs(dir) else {
@@ -138,6 +139,44 @@ pub fn section(dir: &Path) -> Result<String, String> {
     s.push_str(&run_line(dir, "planning"));
     s.push_str("\n\n");
     Ok(s)
+}
+
+/// The analysis plan's paragraph: where it is, its version and commit, what it fixes, and that
+/// the tables below predate it (issue 24: the recomputation under the plan comes after it).
+fn analysis_plan(s: &mut String) -> Result<(), String> {
+    let plan = crate::analysis_plan::AnalysisPlan::shipped()?;
+    let commit = std::process::Command::new("git")
+        .args(["log", "-1", "--format=%h %cs", "--"])
+        .arg(crate::analysis_plan::PLAN_FILE)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .filter(|c| !c.is_empty())
+        .unwrap_or_else(|| "not committed".into());
+    let _ = writeln!(
+        s,
+        "**Analysis plan** (`{}`, version {}, commit {commit}): fixed before the recomputation it \
+         governs. The unit is the problem (setting x landmark set x seed), resampled within its \
+         stratum jointly for every map (a paired, stratified bootstrap, {} resamples, seed {}); an \
+         RRT* run without a path counts as a failed task, the paper's way (excluded, X) is shown \
+         beside it; {} comparisons per condition under Holm at a familywise {}; sensitivities \
+         ({}) are shown, never deciding. **The tables and verdicts below predate the plan** \
+         (runs without a path left out, each map's runs resampled on their own); their \
+         recomputation under it is issue 24's next step.\n",
+        crate::analysis_plan::PLAN_FILE,
+        plan.version,
+        plan.bootstrap.resamples,
+        plan.bootstrap.seed,
+        plan.family_size(),
+        plan.claims.familywise_alpha,
+        plan.sensitivity
+            .iter()
+            .map(|x| x.id.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(())
 }
 
 fn warehouse(dir: &Path, s: &mut String) {

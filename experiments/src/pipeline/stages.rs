@@ -94,7 +94,10 @@ pub fn stages(quick: bool) -> Vec<Stage> {
         binary: "results_page",
         // A quick run's page goes with its results (out/quick/results/README.md).
         args: if quick {
-            vec!["--results".into(), "out/quick/results".into()]
+            vec![
+                "--results".into(),
+                Layout::quick().results_root().display().to_string(),
+            ]
         } else {
             vec![]
         },

@@ -151,6 +151,17 @@ pub fn section(dir: &Path) -> Result<String, String> {
          | field | precision | build s | vs f64 | MB | metric | query us | vs f64 | FIM err median / max | metric err median / max |\n\
          |---|---|---|---|---|---|---|---|---|---|\n",
     );
+    sim_table(&r, &mut s);
+    let mut planning = rrt_table(&r, &mut s);
+    trajopt_table(&r, &mut planning, &mut s);
+    recommendation(&r, &planning, &mut s);
+    s.push_str(&run_line(dir, "precision"));
+    s.push_str("\n\n");
+    Ok(s)
+}
+
+/// The simulation part: one row per field and precision.
+fn sim_table(r: &Rows, s: &mut String) {
     for i in 0..r.part.len() {
         if r.part[i] != "sim" {
             continue;
@@ -174,6 +185,13 @@ pub fn section(dir: &Path) -> Result<String, String> {
             n(r.v("metric_err_max", i)),
         );
     }
+}
+
+/// Per precision: (planning rows seen, every rule held).
+type Planning = std::collections::BTreeMap<String, (usize, bool)>;
+
+/// The RRT* validity part; the planning rules' state per precision.
+fn rrt_table(r: &Rows, s: &mut String) -> Planning {
     s.push_str(
         "\nPlanning decisions of the f32 maps in place of the f64 ones (the planners' configs, \
          world and thresholds): RRT*'s information validity at uniform collision-free states, and \
@@ -181,8 +199,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
          | variant | precision | states | admitted (f64) | verdicts changed | value/eps diff median / max | f32 build s | MB f32 / f64 |\n\
          |---|---|---|---|---|---|---|---|\n",
     );
-    // Per precision: (planning rows seen, every rule held).
-    let mut planning: std::collections::BTreeMap<String, (usize, bool)> = Default::default();
+    let mut planning = Planning::default();
     for i in 0..r.part.len() {
         if r.part[i] != "rrt" {
             continue;
@@ -205,6 +222,11 @@ pub fn section(dir: &Path) -> Result<String, String> {
             n(r.v("reference_bytes", i) / 1e6),
         );
     }
+    planning
+}
+
+/// The trajectory part, folding its rule into `planning`.
+fn trajopt_table(r: &Rows, planning: &mut Planning, s: &mut String) {
     s.push_str(
         "\nThe column `with eps x (1 + 1e-7)` is the optimiser's own sensitivity: the largest shift \
          of the f64 trajectory when only its threshold moves by 1e-7 (relative), a change of the \
@@ -233,6 +255,10 @@ pub fn section(dir: &Path) -> Result<String, String> {
             r.v("iterations_f32", i),
         );
     }
+}
+
+/// The rules, each f32 variant's verdicts and the recommended default.
+fn recommendation(r: &Rows, planning: &Planning, s: &mut String) {
     let _ = writeln!(
         s,
         "\nRules (fixed before the run): f32 halves the memory (within 1 %); an f32 field is \
@@ -249,7 +275,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
     );
     let mut chosen = None;
     for name in ["f32", "f32-storage"] {
-        let Some((acc, worst, halved)) = judge(&r, name) else {
+        let Some((acc, worst, halved)) = judge(r, name) else {
             continue;
         };
         let plan = planning.get(name).copied();
@@ -277,7 +303,4 @@ pub fn section(dir: &Path) -> Result<String, String> {
         None => "f64 (no f32 variant meets every rule above)",
     };
     let _ = writeln!(s, "\n**Recommended default for planning maps: {rec}.**\n");
-    s.push_str(&run_line(dir, "precision"));
-    s.push_str("\n\n");
-    Ok(s)
 }

@@ -126,12 +126,10 @@ fn convergence(
 
 /// The top view of one configuration: every map's trajectory over the obstacles of the flight
 /// band and the landmarks nearby, with camera headings every second.
-fn viz(
-    cond: &str,
-    sg: &StartGoal,
-    wm: &WorldMaps,
-    dirs: &[(String, std::path::PathBuf)],
-) -> TopView {
+/// The x and y ranges of a top view of `sg`'s trajectories in `dirs`: the start and goal with
+/// 5 m around them and every trajectory with 1 m, inside the warehouse's 50 x 30 m (0.5 m
+/// margin).
+fn extent(sg: &StartGoal, dirs: &[(String, std::path::PathBuf)]) -> ([f64; 2], [f64; 2]) {
     let pad = 5.0;
     let (s, g) = (sg.start, sg.goal);
     let mut lo = [s[0].min(g[0]) - pad, s[1].min(g[1]) - pad];
@@ -144,8 +142,20 @@ fn viz(
             }
         }
     }
-    let (x0, x1) = (lo[0].max(-0.5), hi[0].min(50.5));
-    let (y0, y1) = (lo[1].max(-0.5), hi[1].min(30.5));
+    (
+        [lo[0].max(-0.5), hi[0].min(50.5)],
+        [lo[1].max(-0.5), hi[1].min(30.5)],
+    )
+}
+
+fn viz(
+    cond: &str,
+    sg: &StartGoal,
+    wm: &WorldMaps,
+    dirs: &[(String, std::path::PathBuf)],
+) -> TopView {
+    let (s, g) = (sg.start, sg.goal);
+    let ([x0, x1], [y0, y1]) = extent(sg, dirs);
     let mut view = TopView::new(
         &format!(
             "Optimised trajectories, {cond} / {} / {}",

@@ -103,8 +103,12 @@ pub fn draw(config: &Config, layout: &Layout) -> Result<()> {
     ];
     let title = "Quadratic visibility in the simulation (90 deg FoV)";
     chart(layout, FigureKind::SimQuadVis, title, &sim)?;
-    // 1st_order_poly: v = 0.5 cos + 0.5 against the binary visibility of each FoV, one panel
-    // per FoV (the binary steps coincide at 0 and 1, so overlaid they hide each other).
+    first_order_poly(config, layout, &thetas)
+}
+
+/// Fig. 1st_order_poly: v = 0.5 cos + 0.5 against the binary visibility of each FoV, one panel
+/// per FoV (the binary steps coincide at 0 and 1, so overlaid they hide each other).
+fn first_order_poly(config: &Config, layout: &Layout, thetas: &[f64]) -> Result<()> {
     let poly = Series {
         name: "0.5 cos(theta) + 0.5".into(),
         points: thetas
@@ -122,7 +126,7 @@ pub fn draw(config: &Config, layout: &Layout) -> Result<()> {
                 "visibility",
                 &[
                     poly.clone(),
-                    binary_series(&format!("binary, alpha = {a} deg"), &thetas, a),
+                    binary_series(&format!("binary, alpha = {a} deg"), thetas, a),
                 ],
             )
         })

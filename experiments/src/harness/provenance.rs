@@ -1,0 +1,148 @@
+//! `run.json`: the record of one whole run of an experiment, written by the runner beside the
+//! tables and read by the results page through the same type (a renamed field is a compile
+//! error on both sides, never a silently empty line).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::error::io_error;
+use super::{HarnessError, Result};
+
+/// What a run records. Fields added after the first harness runs are optional on reading, so
+/// that the committed records of earlier runs still read (and say less).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The experiment.
+    pub experiment: String,
+    /// The merged config (serialised config type).
+    pub config: serde_json::Value,
+    /// The commit of the code that made the tables (`-dirty` with uncommitted code changes).
+    pub git_revision: String,
+    /// CPU model, logical CPU count and OS.
+    pub machine: String,
+    /// Unix time at the start.
+    pub started_unix: u64,
+    /// Wall time of this invocation (s).
+    pub duration_s: f64,
+    /// A quick (CI) run?
+    pub quick: bool,
+    /// The config file.
+    #[serde(default)]
+    pub config_file: String,
+    /// The quick overlay laid over it, if any.
+    #[serde(default)]
+    pub quick_overlay: Option<String>,
+    /// The experiment's revision when the tables were made.
+    #[serde(default)]
+    pub revision: Option<u32>,
+    /// Cases of the config.
+    #[serde(default)]
+    pub cases: usize,
+    /// Cases computed by this run (in this process or its workers).
+    #[serde(default)]
+    pub cases_computed: usize,
+    /// Cases read from markers of earlier runs at the current revision.
+    #[serde(default)]
+    pub cases_resumed: usize,
+    /// Cases read from markers of another revision (`--keep-stale`).
+    #[serde(default)]
+    pub cases_stale: usize,
+    /// Cases taken over from a run of another config by the `--adopt-config` of earlier
+    /// versions (only in records made before it was removed).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub cases_adopted: usize,
+    /// Every commit that computed a row, with its number of cases.
+    #[serde(default)]
+    pub commits: BTreeMap<String, usize>,
+    /// The output roots whose markers were merged (`--merge`).
+    #[serde(default)]
+    pub merged_from: Vec<String>,
+    /// The compute time of the data (s): the sum over cases as measured when each ran.
+    #[serde(default)]
+    pub compute_s: Option<f64>,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+impl RunRecord {
+    /// A record of `experiment` with `config`, started now on this machine at this commit (read
+    /// now: a commit made while the cases run must not be recorded as the code that ran them).
+    pub fn start<C: Serialize>(experiment: &str, config: &C, quick: bool) -> Self {
+        Self {
+            experiment: experiment.into(),
+            config: serde_json::to_value(config).unwrap_or(serde_json::Value::Null),
+            git_revision: fif_report::provenance::git_revision(),
+            machine: fif_report::provenance::machine(),
+            started_unix: std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs()),
+            duration_s: 0.0,
+            quick,
+            config_file: String::new(),
+            quick_overlay: None,
+            revision: None,
+            cases: 0,
+            cases_computed: 0,
+            cases_resumed: 0,
+            cases_stale: 0,
+            cases_adopted: 0,
+            commits: BTreeMap::new(),
+            merged_from: Vec::new(),
+            compute_s: None,
+        }
+    }
+
+    /// Writes the record to `path` atomically.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        let text =
+            serde_json::to_string_pretty(self).map_err(|e| HarnessError::Table(e.to_string()))?;
+        fif_core::io::write_atomic_own(path, text.as_bytes()).map_err(|e| io_error(path, e))
+    }
+
+    /// The record at `path`; None when there is none or it does not read as one.
+    pub fn read(path: &Path) -> Option<Self> {
+        let text = std::fs::read_to_string(path).ok()?;
+        serde_json::from_str(&text).ok()
+    }
+
+    /// Cases whose rows were read from markers (resumed or stale).
+    pub fn cases_read(&self) -> usize {
+        self.cases_resumed + self.cases_stale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_record_round_trips_and_an_older_one_reads_with_what_it_has() {
+        let dir = crate::testdir::TestDir::new("run-record");
+        let mut r = RunRecord::start("toy", &serde_json::json!({"maps": ["a"]}), true);
+        r.revision = Some(3);
+        r.cases = 2;
+        r.cases_computed = 1;
+        r.cases_resumed = 1;
+        r.commits.insert("abc".into(), 2);
+        let p = dir.path().join("run.json");
+        r.write(&p).unwrap();
+        assert_eq!(RunRecord::read(&p), Some(r));
+        // A record of an earlier harness (no revision, counts or commits) still reads.
+        std::fs::write(
+            &p,
+            r#"{"experiment": "rrt", "config": {}, "seed": 0, "git_revision": "b2ea113",
+                "machine": "m", "started_unix": 1, "duration_s": 2.0, "quick": false,
+                "cases": 540, "cases_resumed": 432, "cases_adopted": 432}"#,
+        )
+        .unwrap();
+        let old = RunRecord::read(&p).unwrap();
+        assert_eq!(
+            (old.revision, old.cases_adopted, old.cases_read()),
+            (None, 432, 432)
+        );
+    }
+}
