@@ -87,8 +87,20 @@ impl Table {
     }
 
     /// Reads a CSV written by [`Table::write`].
+    /// A file that does not end with a line break was cut short (every table this crate
+    /// writes ends with one) and is refused, so a row cut in half is never read as a row.
     pub fn read_csv(path: &Path) -> Result<Self> {
         let p = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|e| ReportError::Io {
+            path: p.clone(),
+            why: e.to_string(),
+        })?;
+        if bytes.last().is_some_and(|&b| b != b'\n') {
+            return Err(ReportError::Table {
+                path: p,
+                why: "cut short: the last line has no line break (an interrupted write?)".into(),
+            });
+        }
         let df = CsvReadOptions::default()
             .with_has_header(true)
             .try_into_reader_with_file_path(Some(path.to_path_buf()))
@@ -203,6 +215,27 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 29, cause 10: a summary cut mid-row was read (its last row short, with nulls) and
+    /// rendered on the results page.
+    #[test]
+    fn a_csv_cut_mid_row_is_refused() {
+        let dir = std::env::temp_dir().join(format!("fif-report-cut-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut t = Table::new(vec![
+            ("map", Values::Str(vec!["a".into(), "b".into()])),
+            ("v", Values::F64(vec![540.732168485491, 2.0])),
+        ])
+        .unwrap();
+        t.write(&dir, "s").unwrap();
+        let path = dir.join("s.csv");
+        assert_eq!(Table::read_csv(&path).unwrap().height(), 2);
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, &text[..text.len() - 4]).unwrap();
+        let e = Table::read_csv(&path).err().unwrap().to_string();
+        assert!(e.contains("s.csv") && e.contains("cut short"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn csv_and_parquet_round_trip_and_markdown_comes_from_the_data() {

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use fif_report::table::format_number;
 
-use crate::page::{load, run_line, verdict};
+use crate::page::{Checks, load, run_line};
 
 /// The results-page section of `accuracy`, from `dir/accuracy/` (a "not run yet" line without data).
 pub fn section(dir: &Path) -> Result<String, String> {
@@ -27,9 +27,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
                 .f64_column("paper_median_pct")
                 .map_err(|e| e.to_string())?;
             s.push_str("Median relative Frobenius difference (eq. `fim_rel_diff`) to the exact point-cloud FIM, in percent (p25 to p75).\n\n| map | ours, nearest | paper | ours, trilinear vs the FIM at the pose |\n|---|---|---|---|\n");
-            let mut gp_ok = true;
-            let mut q_ok = true;
-            let mut any_gp = false;
+            let (mut gp, mut quad) = (Checks::default(), Checks::default());
             for i in 0..maps.len() {
                 if ats[i] != "nearest" {
                     continue;
@@ -50,20 +48,18 @@ pub fn section(dir: &Path) -> Result<String, String> {
                 );
                 if paper[i].is_finite() {
                     if maps[i].starts_with("G-") {
-                        any_gp = true;
-                        gp_ok &= (med[i] - paper[i]).abs() <= 1.5;
+                        gp.check((med[i] - paper[i]).abs() <= 1.5);
                     } else if maps[i].starts_with("Q-") {
-                        q_ok &= (med[i] - paper[i]).abs() <= 0.25 * paper[i];
+                        quad.check((med[i] - paper[i]).abs() <= 0.25 * paper[i]);
                     }
                 }
             }
             let _ = writeln!(
                 s,
                 "\nRule: a GP entry reproduces when its median is within 1.5 percentage points of the paper's, a quadratic entry within 25 % of it.\n\
-                 GP: {}{}; quadratic: {}.\n",
-                verdict(gp_ok && any_gp),
-                if any_gp { "" } else { " (no GP map run)" },
-                verdict(q_ok)
+                 GP: {}; quadratic: {}.\n",
+                gp.verdict(),
+                quad.verdict()
             );
             s.push_str(&run_line(dir, "accuracy"));
             s.push_str("\n\n");

@@ -64,6 +64,12 @@ pub fn set_overlay(set: &str) -> std::result::Result<toml::Table, String> {
     let parsed: toml::Table = format!("v = {}", value.trim())
         .parse()
         .map_err(|e| format!("--set {set}: the value is not TOML: {e}"))?;
+    if parsed.len() != 1 {
+        return Err(format!(
+            "--set {set}: the value holds more than one assignment (one key per --set; a \
+             value may span lines only inside brackets)"
+        ));
+    }
     let mut v = parsed
         .get("v")
         .cloned()
@@ -97,18 +103,29 @@ pub fn load<C: DeserializeOwned>(path: &Path, quick: bool, sets: &[String]) -> R
     } else {
         None
     };
+    let files = table.clone();
     for set in sets {
         let over = set_overlay(set).map_err(HarnessError::Usage)?;
         merge(&mut table, over, "")
             .map_err(|why| HarnessError::Usage(format!("--set {set}: {why}")))?;
     }
-    let toml = toml::to_string(&table).map_err(|e| HarnessError::Config {
-        path: path.display().to_string(),
-        why: e.to_string(),
-    })?;
-    let config = toml::from_str(&toml).map_err(|e| HarnessError::Config {
-        path: overlay.as_deref().unwrap_or(path).display().to_string(),
-        why: e.to_string(),
+    let text = |t: &toml::Table| {
+        toml::to_string(t).map_err(|e| HarnessError::Config {
+            path: path.display().to_string(),
+            why: e.to_string(),
+        })
+    };
+    let toml = text(&table)?;
+    let config = toml::from_str(&toml).map_err(|e| {
+        // The files alone read: the fault is in the --set values, not in the files.
+        if !sets.is_empty() && toml::from_str::<C>(&text(&files).unwrap_or_default()).is_ok() {
+            HarnessError::Usage(format!("--set {}: {}", sets.join(" --set "), e.message()))
+        } else {
+            HarnessError::Config {
+                path: overlay.as_deref().unwrap_or(path).display().to_string(),
+                why: e.to_string(),
+            }
+        }
     })?;
     Ok(Loaded {
         config,
@@ -147,6 +164,40 @@ mod tests {
         let e = merge(&mut base, set_overlay("rrt.budgett=1").unwrap(), "").unwrap_err();
         assert!(e.contains("rrt.budgett"), "{e}");
         assert!(set_overlay("maps").is_err() && set_overlay("maps=[").is_err());
+    }
+
+    /// Issue 29, cause 11: a `--set` holding two assignments kept the first silently, and a
+    /// `--set` of the wrong type was blamed on the config file.
+    #[test]
+    fn a_set_with_two_assignments_is_refused_and_a_mistyped_set_is_blamed_on_the_set() {
+        let e = set_overlay("poses = 5\nmaps = [\"a\"]").unwrap_err();
+        assert!(e.contains("more than one assignment"), "{e}");
+        let spans = set_overlay("maps = [\n\"a\",\n\"b\"]").unwrap();
+        assert_eq!(spans["maps"].as_array().map(Vec::len), Some(2));
+        #[derive(serde::Deserialize, Debug)]
+        #[allow(dead_code)]
+        struct C {
+            poses: u64,
+            name: String,
+        }
+        let dir = crate::testdir::TestDir::new("config-set");
+        let path = dir.path().join("c.toml");
+        std::fs::write(&path, "poses = 5\nname = \"n\"\n").unwrap();
+        let e = load::<C>(&path, false, &["poses=\"many\"".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--set poses=\"many\"") && !e.contains("c.toml"),
+            "{e}"
+        );
+        std::fs::write(&path, "poses = 5\nname = 3\n").unwrap();
+        let e = load::<C>(&path, false, &["poses=4".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("c.toml"),
+            "a fault of the file is the file's: {e}"
+        );
     }
 
     #[test]

@@ -7,7 +7,7 @@ use std::path::Path;
 use fif_report::Table;
 use fif_report::table::format_number;
 
-use crate::page::{load, run_line, verdict};
+use crate::page::{Checks, load, run_line, verdict};
 
 /// The summary columns the section reads.
 pub struct Summary {
@@ -135,14 +135,17 @@ pub fn section(dir: &Path) -> Result<String, String> {
         "| PC (reference) | 0 | 0 | 0 | {} |",
         pc_steep.join(" / ")
     );
-    let best = |prefix: &str, k: &str| d.median_range(prefix, &[k]).map_or(f64::INFINITY, |r| r[0]);
-    let gp_better = ["det", "mineig"]
+    let best = |prefix: &str, k: &str| d.median_range(prefix, &[k]).map(|r| r[0]);
+    // The rule needs both metrics with a GP and a quadratic map each; without them it is not run.
+    let compared: Option<Vec<bool>> = ["det", "mineig"]
         .iter()
-        .all(|k| best("G-", k) < best("Q-", k));
+        .map(|k| best("G-", k).zip(best("Q-", k)).map(|(g, q)| g < q))
+        .collect();
+    let gp_better = Checks::all(compared.unwrap_or_default());
     let _ = writeln!(
         s,
         "\nClaim: the GP fields pick optimal views closer to the point cloud's than the quadratic fields (det, smallest eigenvalue). Rule: the best GP median is below the best quadratic median for both. {}\n",
-        verdict(gp_better)
+        gp_better.verdict()
     );
     if let Some(ok) = d.v_alpha_pattern() {
         let _ = writeln!(

@@ -105,6 +105,47 @@ fn short(commit: &str) -> String {
     s
 }
 
+/// The checks of one rule over a set of entries (maps, queries, builds). A rule with nothing to
+/// check says "not run", never "reproduced": `all` over an empty set is true, and a page that
+/// called a claim reproduced because none of its maps ran would be wrong.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Checks {
+    checked: usize,
+    failed: usize,
+}
+
+impl Checks {
+    /// Records one entry's check.
+    pub fn check(&mut self, ok: bool) {
+        self.checked += 1;
+        self.failed += usize::from(!ok);
+    }
+
+    /// The checks of `oks`.
+    pub fn all(oks: impl IntoIterator<Item = bool>) -> Self {
+        let mut c = Self::default();
+        oks.into_iter().for_each(|ok| c.check(ok));
+        c
+    }
+
+    /// Whether anything was checked.
+    pub fn any(&self) -> bool {
+        self.checked > 0
+    }
+
+    /// Reproduced when every check held, not reproduced when one failed, not run without any.
+    pub fn verdict(&self) -> &'static str {
+        match (self.checked, self.failed) {
+            (0, _) => NOT_RUN,
+            (_, 0) => verdict(true),
+            _ => verdict(false),
+        }
+    }
+}
+
+/// The verdict of a rule that had nothing to check.
+pub const NOT_RUN: &str = "**not run** (no entry to check)";
+
 /// The verdict of a rule.
 pub fn verdict(ok: bool) -> &'static str {
     if ok {
@@ -134,4 +175,36 @@ pub fn write(dir: &Path) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     println!("wrote {}", dir.join("README.md").display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rule_with_nothing_to_check_is_not_run() {
+        assert_eq!(Checks::all([]).verdict(), NOT_RUN);
+        assert_eq!(Checks::all([true, true]).verdict(), verdict(true));
+        assert_eq!(Checks::all([true, false]).verdict(), verdict(false));
+    }
+
+    /// Issue 29, cause 10: an accuracy summary without a quadratic map said "quadratic:
+    /// reproduced" (the rule started as true and nothing made it false).
+    #[test]
+    fn a_page_rule_over_maps_that_did_not_run_says_not_run() {
+        let dir = std::env::temp_dir().join(format!("fif-page-not-run-{}", std::process::id()));
+        let acc = dir.join("accuracy");
+        std::fs::create_dir_all(&acc).unwrap();
+        std::fs::write(
+            acc.join("summary.csv"),
+            "map,at,median_pct,p25_pct,p75_pct,paper_median_pct\n\
+             G-I-70,nearest,9.4,5.0,14.0,9.5\n\
+             G-I-70,trilinear,9.0,5.0,14.0,NaN\n",
+        )
+        .unwrap();
+        let s = crate::accuracy::claims::section(&dir).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        assert!(s.contains("GP: **reproduced**"), "{s}");
+        assert!(s.contains(&format!("quadratic: {NOT_RUN}")), "{s}");
+    }
 }

@@ -13,7 +13,7 @@ use std::path::Path;
 use fif_report::Table;
 use fif_report::table::format_number;
 
-use crate::page::{run_line, verdict};
+use crate::page::{Checks, run_line};
 
 /// Largest allowed max/min ratio of a field's query time over the landmark sweep.
 pub const FLAT_WITHIN: f64 = 2.0;
@@ -61,7 +61,7 @@ fn query_rules(t: &Table, s: &mut String) -> Result<(), String> {
          | map | query | at min | at 1000 | at max | max/min | log-log slope | faster than PC from |\n|---|---|---|---|---|---|---|---|",
         lo[first], hi[first]
     );
-    let (mut flat, mut pc_linear, mut any_field, mut any_pc) = (true, true, false, false);
+    let (mut flat, mut pc_linear) = (Checks::default(), Checks::default());
     for &i in &keep {
         let _ = writeln!(
             s,
@@ -77,21 +77,19 @@ fn query_rules(t: &Table, s: &mut String) -> Result<(), String> {
             cross[i]
         );
         if maps[i] == "PC" {
-            any_pc = true;
-            pc_linear &= linear(slope[i]);
+            pc_linear.check(linear(slope[i]));
         } else {
-            any_field = true;
-            flat &= ratio[i] <= FLAT_WITHIN;
+            flat.check(ratio[i] <= FLAT_WITHIN);
         }
     }
     let _ = writeln!(
         s,
         "\nClaim: a field query costs the same whatever the landmark count. Rule: every field's max/min over the sweep <= {FLAT_WITHIN}. {}\n\n\
          Claim: a point-cloud query grows linearly with the landmark count. Rule: every PC slope in [{}, {}]. {}\n",
-        verdict(any_field && flat),
+        flat.verdict(),
         LINEAR_SLOPE.0,
         LINEAR_SLOPE.1,
-        verdict(any_pc && pc_linear)
+        pc_linear.verdict()
     );
     Ok(())
 }
@@ -111,7 +109,7 @@ fn build_rules(t: &Table, s: &mut String) -> Result<(), String> {
         col(t, "smallest_lattice_refused")?,
     );
     s.push_str("Build cost per field:\n\n| map | slope vs landmarks | slope vs lattice points | build at the paper's point (s) | memory there (MB) | ns per point and landmark | largest lattice built | smallest refused by the budget |\n|---|---|---|---|---|---|---|---|\n");
-    let mut ok = !maps.is_empty();
+    let mut linear_builds = Checks::default();
     for i in 0..maps.len() {
         let _ = writeln!(
             s,
@@ -129,14 +127,14 @@ fn build_rules(t: &Table, s: &mut String) -> Result<(), String> {
                 "-".into()
             }
         );
-        ok &= linear(sl[i]) && (sp[i].is_nan() || linear(sp[i]));
+        linear_builds.check(linear(sl[i]) && (sp[i].is_nan() || linear(sp[i])));
     }
     let _ = writeln!(
         s,
         "\nClaim: the build is the price, linear in the landmarks and in the lattice points. Rule: every slope in [{}, {}]. {}\n",
         LINEAR_SLOPE.0,
         LINEAR_SLOPE.1,
-        verdict(ok)
+        linear_builds.verdict()
     );
     Ok(())
 }

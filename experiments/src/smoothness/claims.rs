@@ -7,7 +7,7 @@ use std::path::Path;
 use fif_report::Table;
 use fif_report::table::format_number;
 
-use crate::page::{load, run_line, verdict};
+use crate::page::{Checks, load, run_line};
 
 /// The summary columns the section reads.
 struct Summary {
@@ -107,15 +107,18 @@ pub fn section(dir: &Path) -> Result<String, String> {
         );
     }
     let gp_smoother = |r: &[f64]| {
-        (0..d.maps.len())
-            .filter(|&i| d.maps[i].starts_with("G-") && d.metrics[i] == "det")
-            .all(|i| d.pc_of(i).is_some_and(|j| r[i] < r[j]))
+        Checks::all(
+            (0..d.maps.len())
+                .filter(|&i| d.maps[i].starts_with("G-") && d.metrics[i] == "det")
+                .map(|i| d.pc_of(i).is_some_and(|j| r[i] < r[j])),
+        )
+        .verdict()
     };
     let _ = writeln!(
         s,
         "\nClaim: the GP fields' det is smoother than the point cloud's along both trajectories. Rule: lower roughness for every GP map. Linear normalisation: {}; log normalisation: {}.\n",
-        verdict(gp_smoother(&d.rough)),
-        verdict(gp_smoother(&d.log_rough))
+        gp_smoother(&d.rough),
+        gp_smoother(&d.log_rough)
     );
     if let Some([all, gp, log_all, log_gp]) = smoother_ranges(dir) {
         let _ = writeln!(

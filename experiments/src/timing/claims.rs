@@ -17,7 +17,7 @@ use std::path::Path;
 
 use fif_report::table::format_number;
 
-use crate::page::{load, run_line, verdict};
+use crate::page::{Checks, load, run_line, verdict};
 
 /// The results-page section of `timing`, from `dir/timing/` (a "not run yet" line without data).
 pub fn section(dir: &Path) -> Result<String, String> {
@@ -40,7 +40,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
                         .map(|i| med[i])
                 };
                 let pc = |k: &str| find("PC", k).unwrap_or(f64::NAN);
-                let mut all_faster = true;
+                let mut faster = Checks::default();
                 s.push_str("\nSpeed-up of each field query over the point cloud (same run):\n\n| map | fim | det | mineig | trace |\n|---|---|---|---|---|\n");
                 let mut seen = Vec::new();
                 for m in maps.iter().filter(|m| *m != "PC") {
@@ -53,7 +53,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
                         match find(m, k) {
                             Some(v) if v.is_finite() => {
                                 let r = pc(k) / v;
-                                all_faster &= r > 1.0;
+                                faster.check(r > 1.0);
                                 let _ = write!(row, " {}x |", f(r));
                             }
                             _ => row.push_str(" - |"),
@@ -66,7 +66,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
                     s,
                     "\nClaim: every field answers faster than the point cloud. Rule: every ratio above 1. {}\n\
                      Note: our point cloud is an efficient loop (no `std::set`), so these ratios are smaller than the paper's (97 us per PC query there).\n",
-                    verdict(all_faster)
+                    faster.verdict()
                 );
             }
             if let Some(t) = load(dir, "timing") {
