@@ -308,7 +308,9 @@ pub(crate) fn open_input(path: &Path) -> Result<(BufReader<std::fs::File>, Optio
         path: p.clone(),
         why: e.to_string(),
     })?;
-    let len = f.metadata().ok().map(|m| m.len());
+    // The length of a regular file only: a pipe, FIFO or device reports 0 (or nothing useful),
+    // and is read until its data ends instead.
+    let len = f.metadata().ok().filter(|m| m.is_file()).map(|m| m.len());
     Ok((BufReader::with_capacity(1 << 20, f), len, p))
 }
 
@@ -362,6 +364,16 @@ pub enum AnyField {
 impl AnyField {
     /// Loads a field file of any precision (fully validated, checksum included).
     pub fn load(path: &Path) -> Result<Self> {
+        // A pipe cannot be read twice (header, then the field): read it whole, then parse.
+        if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+            let (mut f, _, p) = open_input(path)?;
+            let mut bytes = Vec::new();
+            f.read_to_end(&mut bytes).map_err(|e| FifError::Io {
+                path: p.clone(),
+                why: e.to_string(),
+            })?;
+            return Self::from_bytes(&bytes, &p);
+        }
         match read_field_header(path)?.precision.as_str() {
             "f32" => Ok(AnyField::F32(Field::load(path)?)),
             _ => Ok(AnyField::F64(Field::load(path)?)),

@@ -230,3 +230,45 @@ fn empty_landmarks_and_outside_queries_are_errors_not_panics() {
     let nan = fif_core::Pose::from_translation(fif_core::Vector3::new(f64::NAN, 0.0, 0.0));
     assert!(f.at(QueryAt::Nearest).fim(&nan).is_err());
 }
+
+/// Issue 29, cause 12: the field loader sized its input by the file's metadata, so a field read
+/// from a pipe (length 0) was refused with a misleading message, and `AnyField::load` read the
+/// pipe twice (header, then field). Both now read a FIFO like a file.
+#[cfg(unix)]
+#[test]
+fn a_field_reads_from_a_fifo_as_from_a_file() {
+    let lm = uniform_landmarks(60, [-5.0; 3], [5.0; 3], 33);
+    let dir = std::env::temp_dir().join(format!("fif-io-fifo-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let field: Field<f64> = Field::build(
+        QuadraticVisibility::new(0.785, 0.5).unwrap().into(),
+        FactorKind::Information,
+        lattice(),
+        &lm,
+        &AllLandmarks,
+        BuildOptions::default(),
+    )
+    .unwrap();
+    let bytes = field.to_bytes();
+    let fifo = dir.join("pipe.fif");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("SKIPPED: mkfifo is not available");
+        return;
+    }
+    let feed = |bytes: Vec<u8>| {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::write(fifo, bytes).unwrap())
+    };
+    let writer = feed(bytes.clone());
+    let back = Field::<f64>::load(&fifo).unwrap();
+    writer.join().unwrap();
+    assert_eq!(back.data(), field.data());
+    let writer = feed(bytes);
+    match AnyField::load(&fifo).unwrap() {
+        AnyField::F64(f) => assert_eq!(f.data(), field.data()),
+        AnyField::F32(_) => panic!("precision changed"),
+    }
+    writer.join().unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
