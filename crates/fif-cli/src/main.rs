@@ -62,8 +62,14 @@ fn parse() -> Result<Cli, ExitCode> {
     match Cli::try_parse() {
         Ok(cli) => Ok(cli),
         Err(e) if !e.use_stderr() => {
-            let _ = e.print();
-            Err(ExitCode::SUCCESS)
+            // Help and version: their text must reach standard output, or it is an error.
+            match output::print_line(e.render().to_string().trim_end()) {
+                Ok(()) => Err(ExitCode::SUCCESS),
+                Err(why) => {
+                    eprintln!("fif: error: {why}");
+                    Err(ExitCode::from(2))
+                }
+            }
         }
         Err(e) => {
             let text = e.render().to_string();

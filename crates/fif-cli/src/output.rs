@@ -43,10 +43,21 @@ pub fn finish(
 
 /// Prints a summary line: on standard output, or on standard error when the data itself goes to
 /// standard output (`--out -`).
-pub fn say(out: &Path, msg: &str) {
+pub fn say(out: &Path, msg: &str) -> CliResult<()> {
     if out.as_os_str() == "-" {
         eprintln!("{msg}");
+        Ok(())
     } else {
-        println!("{msg}");
+        print_line(msg)
     }
+}
+
+/// Prints `text` and a line break on standard output, flushed: a closed or full standard output
+/// (`fif info f | head -0`, `> /dev/full`) is an error naming it, not a panic (`println!` panics).
+pub fn print_line(text: &str) -> CliResult<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{text}")
+        .and_then(|()| out.flush())
+        .map_err(|e| format!("standard output: {e}"))
 }

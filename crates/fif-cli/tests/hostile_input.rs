@@ -1044,3 +1044,50 @@ fn regression_tool_named_outputs_followed_planted_symlinks() {
         assert!(m.is_file(), "{name} is still a link");
     }
 }
+
+/// Issue 29, cause 7: printing to a full standard output (`> /dev/full`) or a closed one (a pipe
+/// whose reader has gone) panicked with exit 101 (`println!`), and `--help` to a full device
+/// exited 0. Every one is now exit 2 with one line naming standard output.
+#[test]
+fn regression_printing_to_a_full_or_closed_stdout_panicked() {
+    let d = dir("stdout");
+    let gp = d.path("gp.json");
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full");
+    if full().is_err() {
+        eprintln!("SKIPPED: no /dev/full");
+        return;
+    }
+    let field = small_field(&d, "quad:0.5");
+    let cases: [Vec<&str>; 4] = [
+        vec!["gp-params", "--samples", "70"],
+        vec!["info", s(&field)],
+        vec!["simulate", "landmarks", "--n", "5", "--out", s(&gp)],
+        vec!["--help"],
+    ];
+    for args in &cases {
+        let out = Command::new(env!("CARGO_BIN_EXE_fif"))
+            .args(args)
+            .stdout(full().unwrap())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?} to /dev/full: {err}");
+        assert!(
+            !err.contains("panicked") && err.contains("standard output"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+    }
+    // A closed pipe: its reader is gone before fif starts.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_fif"))
+        .args(["gp-params", "--samples", "70"])
+        .stdout(writer)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(2), "{err}");
+}

@@ -139,6 +139,6 @@ pub fn run(a: BuildArgs, ctx: Ctx) -> CliResult<()> {
             bytes as f64 / 1e6,
             shown(&a.out)
         ),
-    );
+    )?;
     Ok(())
 }

@@ -64,7 +64,7 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
         lattice,
         poses,
     } = fif_sim::PaperSetting::new(1000, a.seed, a.poses, a.seed + 1);
-    println!(
+    crate::output::print_line(&format!(
         "fif demo: {} landmarks (seed {}) uniform in 10 x 10 x 5 m; field over 9 x 9 x 4 m at {} m = {}x{}x{} = {} lattice points",
         landmarks.len(),
         a.seed,
@@ -73,7 +73,7 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
         lattice.dims[1],
         lattice.dims[2],
         lattice.len()
-    );
+    ))?;
     let t0 = Instant::now();
     let files = ModelFiles::default();
     let plan = BuildPlan {
@@ -88,14 +88,14 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
         return Err("the demo builds an f64 field".into());
     };
     let secs = t0.elapsed().as_secs_f64();
-    println!(
+    crate::output::print_line(&format!(
         "built {spec} (N_v = {}) in {secs:.2} s ({:.3} ms per point, {} threads); {} B per point, {:.1} MB",
         field.model().len(),
         secs * 1e3 / lattice.len() as f64,
         std::thread::available_parallelism().map_or(1, |n| n.get()),
         field.bytes_per_point(),
         field.factor_bytes() as f64 / 1e6,
-    );
+    ))?;
     let camera = fif_core::PinholeCamera::default();
     let pc = PointCloudMap::new(landmarks.clone(), camera, AllLandmarks, 1.0)
         .map_err(|e| e.to_string())?;
@@ -113,29 +113,29 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
         diffs.push(fif_core::fim_rel_diff::fim_rel_diff_pct(&approx, &exact));
     }
     diffs.sort_by(f64::total_cmp);
-    println!(
+    crate::output::print_line(&format!(
         "{} random poses (seed {}), FIM at the nearest lattice point vs the exact point-cloud FIM there (eq. fim_rel_diff): median {:.2} % (p25 {:.2} %, p75 {:.2} %)",
         poses.len(),
         a.seed + 1,
         quantile(&diffs, 0.5),
         quantile(&diffs, 0.25),
         quantile(&diffs, 0.75)
-    );
+    ))?;
     let pc_fim = time_us(&poses, |p| pc.fim(p).map(|m| m[(0, 0)]).unwrap_or(0.0));
     let pc_det = time_us(&poses, |p| Metric::Det.eval(&pc, p).unwrap_or(0.0));
     let f_fim = time_us(&poses, |p| near.fim(p).map(|m| m[(0, 0)]).unwrap_or(0.0));
     let f_det = time_us(&poses, |p| Metric::Det.eval(&tri, p).unwrap_or(0.0));
-    println!(
+    crate::output::print_line(&format!(
         "query time per pose (this machine, one thread): point cloud FIM {pc_fim:.2} us, det {pc_det:.2} us"
-    );
-    println!(
+    ))?;
+    crate::output::print_line(&format!(
         "                                              field FIM (nearest) {f_fim:.2} us ({:.0}x faster), det (trilinear) {f_det:.2} us ({:.0}x faster)",
         pc_fim / f_fim,
         pc_det / f_det
-    );
+    ))?;
     let p0 = &poses[0];
     let g = Metric::LogDet.eval_with_gradient(&tri, p0);
-    println!(
+    crate::output::print_line(&format!(
         "pose 0 at ({:.3}, {:.3}, {:.3}): det PC {:.6e}, field (trilinear) {:.6e}{}",
         p0.translation.x,
         p0.translation.y,
@@ -149,7 +149,7 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
             ),
             Err(e) => format!("; {e}"),
         }
-    );
+    ))?;
     let mut rows = Vec::new();
     super::eval::write_rows(&mut rows, &tri, &poses)?;
     // Everything is computed: now write the four files.
@@ -167,9 +167,9 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
     for (name, bytes) in &files {
         fif_core::io::write_atomic_own(&a.out.join(name), bytes).map_err(|e| e.to_string())?;
     }
-    println!(
+    crate::output::print_line(&format!(
         "wrote {}/{{landmarks.csv, poses.csv, field.fif, eval.csv}}",
         shown(&a.out)
-    );
+    ))?;
     Ok(())
 }

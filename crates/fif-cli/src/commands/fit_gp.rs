@@ -76,6 +76,6 @@ pub fn run(a: FitGpArgs) -> CliResult<()> {
             t0.elapsed().as_secs_f64(),
             shown(&a.out)
         ),
-    );
+    )?;
     Ok(())
 }

@@ -16,9 +16,6 @@ pub struct GpParamsArgs {
 /// Runs `fif gp-params`.
 pub fn run(a: GpParamsArgs) -> CliResult<()> {
     let p = GpParams::shipped(a.samples).map_err(|e| e.to_string())?;
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&p).map_err(|e| e.to_string())?
-    );
+    crate::output::print_line(&serde_json::to_string_pretty(&p).map_err(|e| e.to_string())?)?;
     Ok(())
 }

@@ -20,9 +20,6 @@ pub fn run(a: InfoArgs) -> CliResult<()> {
     // here as everywhere else.
     AnyField::load(&a.field).map_err(|e| e.to_string())?;
     let header = read_field_header(&a.field).map_err(|e| e.to_string())?;
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&header).map_err(|e| e.to_string())?
-    );
+    crate::output::print_line(&serde_json::to_string_pretty(&header).map_err(|e| e.to_string())?)?;
     Ok(())
 }

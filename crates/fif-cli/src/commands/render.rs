@@ -60,7 +60,7 @@ pub fn run(a: RenderArgs) -> CliResult<()> {
         pb.inc(1);
     }
     pb.finish_and_clear();
-    println!(
+    crate::output::print_line(&format!(
         "rendered {} views of {} (seed {}) at {}x{} in {:.2} s ({:.0} ms per view) -> {}",
         poses.len(),
         a.scene,
@@ -70,6 +70,6 @@ pub fn run(a: RenderArgs) -> CliResult<()> {
         t0.elapsed().as_secs_f64(),
         t0.elapsed().as_secs_f64() * 1e3 / poses.len().max(1) as f64,
         shown(&a.out)
-    );
+    ))?;
     Ok(())
 }

@@ -97,6 +97,6 @@ pub fn run(c: SimulateCommand, ctx: Ctx) -> CliResult<()> {
     crate::output::say(
         out,
         &format!("wrote {n} {what} (seed {seed}) -> {}", shown(out)),
-    );
+    )?;
     Ok(())
 }

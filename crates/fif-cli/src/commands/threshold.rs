@@ -78,7 +78,7 @@ pub fn run(a: ThresholdArgs, ctx: Ctx) -> CliResult<()> {
     }
     .map_err(|e| e.to_string())?;
     pb.finish_and_clear();
-    println!(
+    crate::output::print_line(&format!(
         "model,metric,m,d_min,d_max,sets,seed,epsilon,std,n_used,n_degenerate\n{spec},{metric},{},{},{},{},{},{},{},{},{}",
         a.m,
         a.d_min,
@@ -89,6 +89,6 @@ pub fn run(a: ThresholdArgs, ctx: Ctx) -> CliResult<()> {
         est.std_dev,
         est.n_used,
         est.n_degenerate
-    );
+    ))?;
     Ok(())
 }
