@@ -1091,3 +1091,28 @@ fn regression_printing_to_a_full_or_closed_stdout_panicked() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(2), "{err}");
 }
+
+/// Issue 29, cause 8: `fif demo` computed everything and only then found that its `--out`
+/// folder could not be made. It now fails first, naming the folder, and computes nothing.
+#[test]
+fn regression_demo_checked_its_folder_after_the_work() {
+    let d = dir("demo-out");
+    let file = d.file("a-file", "x");
+    let bad = file.join("demo");
+    let args = [
+        "demo",
+        "--out",
+        s(&bad),
+        "--model",
+        "quad:0.5",
+        "--poses",
+        "20",
+    ];
+    refused(&args, &["a-file"]);
+    // The demo prints its summary lines as it computes: before the fix they came first.
+    let (_, stdout, _) = fif(&args);
+    assert!(
+        stdout.is_empty(),
+        "the demo worked before refusing: {stdout}"
+    );
+}

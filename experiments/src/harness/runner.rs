@@ -40,6 +40,10 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     refuse_duplicates(&ids)?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let chosen = chosen_cases(args, shard, &ids)?;
+    // The output folders first: a root that cannot hold them fails before any case runs.
+    for dir in [layout.state(E::NAME), layout.results(E::NAME)] {
+        std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
+    }
     let runner = CaseRunner {
         cases: &cases,
         ids: &ids,
@@ -757,6 +761,26 @@ mod tests {
             run::<Toy<2>>(&a).unwrap_err().to_string()
         };
         assert!(e.contains("revision 1"), "{e}");
+    }
+
+    /// Issue 29, cause 8: an `--out` root that cannot hold the outputs failed only when the
+    /// first case stored its marker, after its computation.
+    #[test]
+    fn an_out_root_that_cannot_hold_the_outputs_fails_before_any_case_runs() {
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+        let dir = TestDir::new("runner-bad-out");
+        let file = dir.path().join("not-a-folder");
+        std::fs::write(&file, "x").unwrap();
+        let mut a = args(&dir, "cases = [0, 2]\nscale = 1.0\n", None, false);
+        a.out = Some(file);
+        let n = computed_by(|| {
+            let e = run::<Toy<1>>(&a).unwrap_err().to_string();
+            assert!(e.contains("not-a-folder"), "{e}");
+        });
+        assert_eq!(
+            n, 0,
+            "no case may run before the outputs are known to be writable"
+        );
     }
 
     #[test]

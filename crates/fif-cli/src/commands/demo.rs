@@ -59,6 +59,8 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
             "--model {spec}: the demo needs an information-factor model (quad:<v>, gp:<N_s>, poly:<p>)"
         ));
     }
+    // The output folder first: one that cannot be made fails before the work, not after it.
+    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", shown(&a.out)))?;
     let fif_sim::PaperSetting {
         landmarks,
         lattice,
@@ -153,7 +155,6 @@ pub fn run(a: DemoArgs, ctx: Ctx) -> CliResult<()> {
     let mut rows = Vec::new();
     super::eval::write_rows(&mut rows, &tri, &poses)?;
     // Everything is computed: now write the four files.
-    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", shown(&a.out)))?;
     // The demo names these files itself: a symlink planted at one is replaced, not followed.
     let files: [(&str, Vec<u8>); 4] = [
         (
