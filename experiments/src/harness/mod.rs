@@ -23,6 +23,7 @@ pub mod cells;
 pub mod cli;
 pub mod config;
 mod error;
+pub mod lock;
 pub mod provenance;
 pub mod resume;
 mod runner;

@@ -6,6 +6,7 @@ use clap::Parser;
 
 use super::cli::Args;
 use super::error::io_error;
+use super::lock::RunLock;
 use super::provenance::RunRecord;
 use super::shard::Shard;
 use super::{Ctx, Experiment, HarnessError, Result, config, resume};
@@ -44,6 +45,11 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     for dir in [layout.state(E::NAME), layout.results(E::NAME)] {
         std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
     }
+    // A run that writes the tables holds the root's lock until it has written them all.
+    let whole = shard.is_all() && args.only.is_empty() && args.run_id.is_none();
+    let _lock = whole
+        .then(|| RunLock::take(&layout.state(E::NAME), E::NAME))
+        .transpose()?;
     let runner = CaseRunner {
         cases: &cases,
         ids: &ids,
@@ -781,6 +787,27 @@ mod tests {
             n, 0,
             "no case may run before the outputs are known to be writable"
         );
+    }
+
+    /// Issue 29, cause 9: two whole runs into one output root interleaved their tables; the
+    /// second is now refused while the first holds the lock.
+    #[test]
+    fn a_whole_run_is_refused_while_another_holds_the_roots_lock() {
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+        let dir = TestDir::new("runner-lock");
+        let cfg = "cases = [0, 2]\nscale = 1.0\n";
+        let held = RunLock::take(&dir.path().join("out/state/toy"), "toy").unwrap();
+        let n = computed_by(|| {
+            let e = run::<Toy<1>>(&args(&dir, cfg, None, false))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("another run of toy"), "{e}");
+        });
+        assert_eq!(n, 0);
+        // A shard stores markers only: it takes no lock.
+        run_toy(&dir, cfg, Some(Shard { index: 1, count: 2 }));
+        drop(held);
+        assert_eq!(counts(&run_toy(&dir, cfg, None))[0], 2);
     }
 
     #[test]
