@@ -41,15 +41,8 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     refuse_duplicates(&ids)?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let chosen = chosen_cases(args, shard, &ids)?;
-    // The output folders first: a root that cannot hold them fails before any case runs.
-    for dir in [layout.state(E::NAME), layout.results(E::NAME)] {
-        std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
-    }
-    // A run that writes the tables holds the root's lock until it has written them all.
     let whole = shard.is_all() && args.only.is_empty() && args.run_id.is_none();
-    let _lock = whole
-        .then(|| RunLock::take(&layout.state(E::NAME), E::NAME))
-        .transpose()?;
+    let _lock = prepare_outputs::<E>(&layout, whole)?;
     let runner = CaseRunner {
         cases: &cases,
         ids: &ids,
@@ -108,6 +101,18 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     record.compute_s = Some(results.iter().map(|r| r.stamp.seconds).sum());
     record.duration_s = started.elapsed().as_secs_f64();
     record.write(&layout.run_json(E::NAME))
+}
+
+/// Makes the output folders of `E` under `layout` before any case runs (a root that cannot hold
+/// them fails at once), and takes the root's lock for a `whole` run, the one that writes the
+/// tables, until it has written them all.
+fn prepare_outputs<E: Experiment>(layout: &Layout, whole: bool) -> Result<Option<RunLock>> {
+    for dir in [layout.state(E::NAME), layout.results(E::NAME)] {
+        std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
+    }
+    whole
+        .then(|| RunLock::take(&layout.state(E::NAME), E::NAME))
+        .transpose()
 }
 
 /// The positions of the cases `args` picks (`--only`, an unknown entry refused) in `shard`.
