@@ -62,6 +62,42 @@ pub struct RunRecord {
     /// The compute time of the data (s): the sum over cases as measured when each ran.
     #[serde(default)]
     pub compute_s: Option<f64>,
+    /// The manifest: every file this run wrote into its results folder, with the content hash
+    /// of what it wrote. `run.json` is written last, so a results folder whose files do not
+    /// match its manifest holds parts of different runs (an interrupted or interleaved one).
+    #[serde(default)]
+    pub files: BTreeMap<String, String>,
+}
+
+/// The content hash of each of `names` in `dir`, as the manifest records it.
+pub fn manifest(dir: &Path, names: &[String]) -> Result<BTreeMap<String, String>> {
+    names
+        .iter()
+        .map(|n| {
+            let p = dir.join(n);
+            let bytes = std::fs::read(&p).map_err(|e| io_error(&p, e))?;
+            Ok((n.clone(), fif_core::hash::content_key(&[&bytes])))
+        })
+        .collect()
+}
+
+/// Checks the results folder `dir` against its `run.json`'s manifest: an error names the first
+/// file whose contents are not the ones its run wrote (none for a folder without a manifest).
+pub fn verify(dir: &Path) -> std::result::Result<(), String> {
+    let Some(record) = RunRecord::read(&dir.join(crate::layout::RUN_JSON)) else {
+        return Ok(());
+    };
+    let stored = manifest(dir, &record.files.keys().cloned().collect::<Vec<_>>());
+    let stored = stored.map_err(|e| format!("{e} (listed in {}'s run.json)", dir.display()))?;
+    match stored.iter().find(|(n, h)| record.files.get(*n) != Some(h)) {
+        Some((n, _)) => Err(format!(
+            "{}: not the file its run.json records (the results of an interrupted or interleaved \
+             run): rerun {}",
+            dir.join(n).display(),
+            record.experiment
+        )),
+        None => Ok(()),
+    }
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -93,6 +129,7 @@ impl RunRecord {
             commits: BTreeMap::new(),
             merged_from: Vec::new(),
             compute_s: None,
+            files: BTreeMap::new(),
         }
     }
 
@@ -144,5 +181,26 @@ mod tests {
             (old.revision, old.cases_adopted, old.cases_read()),
             (None, 432, 432)
         );
+        assert!(
+            verify(dir.path()).is_ok(),
+            "a record without a manifest checks nothing"
+        );
+    }
+
+    /// Issue 29, cause 9: a failed run left its new summary beside the old run.json. The
+    /// manifest written last tells them apart.
+    #[test]
+    fn a_file_that_is_not_the_one_its_run_wrote_is_named() {
+        let dir = crate::testdir::TestDir::new("run-manifest");
+        std::fs::write(dir.path().join("summary.csv"), "a\n1\n").unwrap();
+        let mut r = RunRecord::start("toy", &serde_json::json!({}), false);
+        r.files = manifest(dir.path(), &["summary.csv".into()]).unwrap();
+        r.write(&dir.path().join("run.json")).unwrap();
+        assert!(verify(dir.path()).is_ok());
+        std::fs::write(dir.path().join("summary.csv"), "a\n2\n").unwrap();
+        let e = verify(dir.path()).unwrap_err();
+        assert!(e.contains("summary.csv") && e.contains("rerun toy"), "{e}");
+        std::fs::remove_file(dir.path().join("summary.csv")).unwrap();
+        assert!(verify(dir.path()).unwrap_err().contains("summary.csv"));
     }
 }

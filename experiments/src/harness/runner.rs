@@ -87,8 +87,9 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         return Ok(());
     }
     let all_rows: Vec<E::Row> = results.iter().flat_map(|r| r.rows.clone()).collect();
-    write_outputs::<E>(&all_rows, &ctx)?;
-    write_case_records::<E>(&ids, &results, &layout)?;
+    let mut written = write_outputs::<E>(&all_rows, &ctx)?;
+    written.extend(write_case_records::<E>(&ids, &results, &layout)?);
+    record.files = super::provenance::manifest(&layout.results(E::NAME), &written)?;
     record.config_file = config_path.display().to_string();
     record.quick_overlay = loaded.overlay.map(|p| p.display().to_string());
     record.revision = Some(E::REVISION);
@@ -346,7 +347,7 @@ fn write_case_records<E: Experiment>(
     ids: &[String],
     results: &[Outcome<E::Row>],
     layout: &Layout,
-) -> Result<()> {
+) -> Result<Vec<String>> {
     let dir = layout.results(E::NAME);
     let records: Vec<CaseRecord<'_>> = ids
         .iter()
@@ -362,17 +363,21 @@ fn write_case_records<E: Experiment>(
         })
         .collect();
     if records.is_empty() {
-        return Ok(());
+        return Ok(Vec::new());
     }
     super::table::table(&records)?.write(&dir, crate::layout::CASES)?;
+    let mut written = ["csv", "parquet"]
+        .map(|ext| format!("{}.{ext}", crate::layout::CASES))
+        .to_vec();
     if results.iter().any(|r| !r.rows.is_empty()) {
         let tagged = ids
             .iter()
             .zip(results)
             .map(|(id, r)| (id.as_str(), &r.rows[..]));
         super::table::tagged_table(tagged)?.write_parquet(&dir, crate::layout::CASE_ROWS)?;
+        written.push(format!("{}.parquet", crate::layout::CASE_ROWS));
     }
-    Ok(())
+    Ok(written)
 }
 
 /// Every commit that computed a row of `results`, with its number of cases.
@@ -461,24 +466,31 @@ fn picks(pattern: &str, id: &str) -> bool {
     }
 }
 
-fn write_outputs<E: Experiment>(rows: &[E::Row], ctx: &Ctx<'_, E>) -> Result<()> {
+/// Writes the tables, documents and figures; the names of the files written into the results
+/// folder.
+fn write_outputs<E: Experiment>(rows: &[E::Row], ctx: &Ctx<'_, E>) -> Result<Vec<String>> {
     let dir = ctx.results();
+    let mut written = Vec::new();
     for mut t in E::tables(rows, ctx)? {
         t.table.write(&dir, t.stem)?;
+        written.extend(["csv", "parquet"].map(|ext| format!("{}.{ext}", t.stem)));
         if let Some((file, digits)) = t.markdown {
             let md = t.table.to_markdown(digits);
             let path = dir.join(format!("{file}.md"));
             fif_core::io::write_atomic_own(&path, md.as_bytes()).map_err(|e| io_error(&path, e))?;
+            written.push(format!("{file}.md"));
             println!("{md}");
         }
     }
     for (file, text) in E::documents(rows, ctx)? {
-        let path = dir.join(file);
+        let path = dir.join(&file);
         fif_core::io::write_atomic_own(&path, text.as_bytes()).map_err(|e| io_error(&path, e))?;
+        written.push(file);
         println!("{text}");
     }
     std::fs::create_dir_all(ctx.figures()).map_err(|e| io_error(ctx.figures(), e))?;
-    E::figures(rows, ctx)
+    E::figures(rows, ctx)?;
+    Ok(written)
 }
 
 #[cfg(test)]
