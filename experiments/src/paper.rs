@@ -31,97 +31,123 @@ pub const SIM_COMPLEXITY: [(&str, f64, f64, f64, f64, f64, f64); 9] = [
     ("G-T-150", 82.72, 18.75, f64::NAN, f64::NAN, f64::NAN, 3.4),
 ];
 
-/// The paper's Table `tb:rrt_fail_rate` (failure %, `None` where RRT* found no path), by
-/// landmark set, configuration and map.
-pub const RRT_FAIL_RATE: [(&str, &str, [Option<f64>; 9]); 6] = [
+/// One cell of the paper's Table `tb:rrt_fail_rate`: the failure rate (%) over the runs that
+/// found a path, and whether some run found none (the paper's "X", e.g. "16%X").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RrtCell {
+    /// Failure rate (%).
+    pub rate: f64,
+    /// RRT* reported no valid path in some run of this cell.
+    pub no_path: bool,
+}
+
+/// A cell whose runs all found a path.
+const fn cell(rate: f64) -> RrtCell {
+    RrtCell {
+        rate,
+        no_path: false,
+    }
+}
+
+/// A cell with an X: some run found no path.
+const fn cell_x(rate: f64) -> RrtCell {
+    RrtCell {
+        rate,
+        no_path: true,
+    }
+}
+
+/// The paper's Table `tb:rrt_fail_rate`, by landmark set, configuration and map (in the order of
+/// `MapVariant::PAPER`), with its X cells' rates.
+pub const RRT_FAIL_RATE: [(&str, &str, [RrtCell; 9]); 6] = [
     (
         "r2-a20",
         "bottom",
         [
-            Some(73.0),
-            None,
-            Some(31.0),
-            Some(0.0),
-            Some(17.0),
-            Some(0.0),
-            Some(0.0),
-            Some(38.0),
-            Some(31.0),
+            cell(73.0),
+            cell_x(0.0),
+            cell(31.0),
+            cell(0.0),
+            cell(17.0),
+            cell(0.0),
+            cell(0.0),
+            cell(38.0),
+            cell(31.0),
         ],
     ),
     (
         "r2-a20",
         "diagonal",
         [
-            Some(0.0),
-            None,
-            Some(0.0),
-            Some(0.0),
-            Some(0.0),
-            Some(0.0),
-            Some(11.0),
-            Some(0.0),
-            Some(0.0),
+            cell(0.0),
+            cell_x(0.0),
+            cell(0.0),
+            cell(0.0),
+            cell(0.0),
+            cell(0.0),
+            cell(11.0),
+            cell(0.0),
+            cell(0.0),
         ],
     ),
     (
         "r2-a20",
         "top",
         [
-            Some(44.0),
-            Some(0.0),
-            Some(29.0),
-            Some(0.0),
-            Some(57.0),
-            Some(13.0),
-            Some(15.0),
-            Some(20.0),
-            Some(55.0),
+            cell(44.0),
+            cell(0.0),
+            cell(29.0),
+            cell(0.0),
+            cell(57.0),
+            cell(13.0),
+            cell(15.0),
+            cell(20.0),
+            cell(55.0),
         ],
     ),
     (
         "r1-a30",
         "bottom",
         [
-            Some(79.0),
-            None,
-            Some(25.0),
-            None,
-            Some(15.0),
-            None,
-            Some(38.0),
-            Some(7.0),
-            Some(36.0),
+            cell(79.0),
+            cell_x(0.0),
+            cell(25.0),
+            cell_x(0.0),
+            cell(15.0),
+            cell_x(0.0),
+            cell(38.0),
+            cell(7.0),
+            cell(36.0),
         ],
     ),
     (
         "r1-a30",
         "diagonal",
         [
-            Some(20.0),
-            None,
-            Some(75.0),
-            None,
-            Some(27.0),
-            None,
-            Some(52.0),
-            Some(16.0),
-            Some(18.0),
+            cell(20.0),
+            cell_x(0.0),
+            cell(75.0),
+            cell_x(0.0),
+            cell(27.0),
+            cell_x(16.0),
+            cell(52.0),
+            cell(16.0),
+            cell(18.0),
         ],
     ),
     (
         "r1-a30",
         "top",
         [
-            Some(89.0),
-            None,
-            Some(33.0),
-            Some(0.0),
-            Some(53.0),
-            Some(15.0),
-            Some(29.0),
-            Some(33.0),
-            Some(69.0),
+            cell(89.0),
+            cell_x(0.0),
+            cell(33.0),
+            cell(0.0),
+            cell(53.0),
+            cell(15.0),
+            cell(29.0),
+            cell(33.0),
+            cell(69.0),
         ],
     ),
 ];
@@ -146,4 +172,30 @@ pub fn warehouse_landmarks(name: &str) -> Option<f64> {
         .iter()
         .find(|p| p.0 == name)
         .map(|p| p.1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 24, item 7: the paper's X cells carry rates ("0%X", "16%X"); they were stored as
+    /// empty. Nine cells have an X, all but one at 0 %: r1-a30 diagonal Quad-det-0.5 is "16%X".
+    #[test]
+    fn the_x_cells_of_the_rrt_table_keep_their_rates() {
+        let x: Vec<(&str, &str, usize, f64)> = RRT_FAIL_RATE
+            .iter()
+            .flat_map(|(lm, cfg, cells)| {
+                cells
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| c.no_path)
+                    .map(move |(k, c)| (*lm, *cfg, k, c.rate))
+            })
+            .collect();
+        assert_eq!(x.len(), 9, "{x:?}");
+        assert!(x.contains(&("r1-a30", "diagonal", 5, 16.0)), "{x:?}");
+        assert_eq!(x.iter().filter(|c| c.3 == 0.0).count(), 8);
+        // PC-det (column 1) has an X in five of the six cells: the most no-path runs.
+        assert_eq!(x.iter().filter(|c| c.2 == 1).count(), 5);
+    }
 }

@@ -235,7 +235,9 @@ fn paper_rrt(landmarks: &str, config: &str, map: &str) -> String {
         .iter()
         .find(|r| r.0 == landmarks && r.1 == config)
         .and_then(|r| col.map(|c| r.2[c]))
-        .map_or("-".into(), |v| v.map_or("X".into(), |x| format!("{x:.0}")))
+        .map_or("-".into(), |v| {
+            format!("{:.0}{}", v.rate, if v.no_path { "X" } else { "" })
+        })
 }
 
 fn no_path(dir: &Path, cond: &str, lm: &str, config: &str, map: &str) -> (usize, usize) {
