@@ -5,16 +5,34 @@
 mod common;
 
 use common::*;
-use fif_core::field::BuildOptions;
+use fif_core::field::{BuildOptions, FactorScalar};
 use fif_core::io::{AnyField, FIELD_FILE_VERSION};
 use fif_core::visibility::QuadraticVisibility;
 use fif_core::{
-    AllLandmarks, FactorKind, Field, FifError, GpVisibility, InformationMap, Lattice, QueryAt,
-    VisibilityModel,
+    AllLandmarks, FactorKind, Field, FifError, GpVisibility, InformationMap, Lattice, Point3,
+    QueryAt, VisibilityModel,
 };
 
 fn lattice() -> Lattice {
     Lattice::new([-2.0, -2.0, -1.0], [2.0, 2.0, 1.0], 1.0).unwrap()
+}
+
+/// The field of `model` and `kind` over the test lattice from `landmarks`, every landmark
+/// admitted, default options.
+fn build<S: FactorScalar>(
+    model: VisibilityModel,
+    kind: FactorKind,
+    landmarks: &[Point3],
+) -> Field<S> {
+    Field::build(
+        model,
+        kind,
+        lattice(),
+        landmarks,
+        &AllLandmarks,
+        BuildOptions::default(),
+    )
+    .unwrap()
 }
 
 fn max_rel_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -34,24 +52,8 @@ fn add_then_remove_equals_rebuild() {
         QuadraticVisibility::new(0.785, 0.5).unwrap().into(),
     ] {
         for kind in [FactorKind::Information, FactorKind::Trace] {
-            let full: Field = Field::build(
-                model.clone(),
-                kind,
-                lattice(),
-                &all,
-                &AllLandmarks,
-                BuildOptions::default(),
-            )
-            .unwrap();
-            let mut inc: Field = Field::build(
-                model.clone(),
-                kind,
-                lattice(),
-                first,
-                &AllLandmarks,
-                BuildOptions::default(),
-            )
-            .unwrap();
+            let full: Field = build(model.clone(), kind, &all);
+            let mut inc: Field = build(model.clone(), kind, first);
             inc.add_landmarks(second, &AllLandmarks).unwrap();
             assert!(
                 max_rel_diff(inc.data(), full.data()) < 1e-12,
@@ -60,15 +62,7 @@ fn add_then_remove_equals_rebuild() {
             );
             assert_eq!(inc.provenance().net_landmarks, 300);
             inc.remove_landmarks(second, &AllLandmarks).unwrap();
-            let part: Field = Field::build(
-                model.clone(),
-                kind,
-                lattice(),
-                first,
-                &AllLandmarks,
-                BuildOptions::default(),
-            )
-            .unwrap();
+            let part: Field = build(model.clone(), kind, first);
             assert!(
                 max_rel_diff(inc.data(), part.data()) < 1e-12,
                 "remove: {}",
@@ -84,15 +78,7 @@ fn save_load_round_trips_bit_exactly_in_both_precisions() {
     let dir = std::env::temp_dir().join(format!("fif-io-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let model: VisibilityModel = GpVisibility::shipped(50).unwrap().into();
-    let f64field: Field<f64> = Field::build(
-        model.clone(),
-        FactorKind::Information,
-        lattice(),
-        &lm,
-        &AllLandmarks,
-        BuildOptions::default(),
-    )
-    .unwrap();
+    let f64field: Field<f64> = build(model.clone(), FactorKind::Information, &lm);
     let path = dir.join("a.fif");
     f64field.save(&path).unwrap();
     let back = Field::<f64>::load(&path).unwrap();
@@ -111,15 +97,7 @@ fn save_load_round_trips_bit_exactly_in_both_precisions() {
         f64field.at(QueryAt::Trilinear).fim(&pose).unwrap()
     );
 
-    let f32field: Field<f32> = Field::build(
-        model,
-        FactorKind::Trace,
-        lattice(),
-        &lm,
-        &AllLandmarks,
-        BuildOptions::default(),
-    )
-    .unwrap();
+    let f32field: Field<f32> = build(model, FactorKind::Trace, &lm);
     assert_eq!(f32field.bytes_per_point(), 50 * 4);
     let p32 = dir.join("b.fif");
     f32field.save(&p32).unwrap();
@@ -137,15 +115,11 @@ fn save_load_round_trips_bit_exactly_in_both_precisions() {
 #[test]
 fn a_file_of_another_version_is_refused_with_a_clear_message() {
     let lm = uniform_landmarks(20, [-5.0; 3], [5.0; 3], 33);
-    let field: Field = Field::build(
+    let field: Field = build(
         QuadraticVisibility::new(0.785, 0.8).unwrap().into(),
         FactorKind::Trace,
-        lattice(),
         &lm,
-        &AllLandmarks,
-        BuildOptions::default(),
-    )
-    .unwrap();
+    );
     let mut bytes = field.to_bytes();
     bytes[8..12].copy_from_slice(&(FIELD_FILE_VERSION + 1).to_le_bytes());
     let err = Field::<f64>::from_bytes(&bytes, "x.fif")
@@ -172,26 +146,18 @@ fn a_file_of_another_version_is_refused_with_a_clear_message() {
 #[test]
 fn memory_per_point_is_exact() {
     let lm = uniform_landmarks(10, [-5.0; 3], [5.0; 3], 34);
-    let q: Field = Field::build(
+    let q: Field = build(
         QuadraticVisibility::new(0.785, 0.5).unwrap().into(),
         FactorKind::Information,
-        lattice(),
         &lm,
-        &AllLandmarks,
-        BuildOptions::default(),
-    )
-    .unwrap();
+    );
     assert_eq!(q.bytes_per_point(), 10 * 21 * 8);
     assert_eq!(q.factor_bytes(), q.lattice().len() * 10 * 21 * 8);
-    let g: Field = Field::build(
+    let g: Field = build(
         GpVisibility::shipped(70).unwrap().into(),
         FactorKind::Trace,
-        lattice(),
         &lm,
-        &AllLandmarks,
-        BuildOptions::default(),
-    )
-    .unwrap();
+    );
     assert_eq!(g.bytes_per_point(), 70 * 8);
 }
 
@@ -209,15 +175,7 @@ fn empty_landmarks_and_outside_queries_are_errors_not_panics() {
     .unwrap_err();
     assert_eq!(e, FifError::EmptyLandmarks);
     let lm = uniform_landmarks(10, [-5.0; 3], [5.0; 3], 35);
-    let f: Field = Field::build(
-        model,
-        FactorKind::Information,
-        lattice(),
-        &lm,
-        &AllLandmarks,
-        BuildOptions::default(),
-    )
-    .unwrap();
+    let f: Field = build(model, FactorKind::Information, &lm);
     let pose = fif_core::Pose::from_translation(fif_core::Vector3::new(2.5, 0.0, 0.0));
     assert!(matches!(
         f.at(QueryAt::Trilinear).fim(&pose),
@@ -240,15 +198,11 @@ fn a_field_reads_from_a_fifo_as_from_a_file() {
     let lm = uniform_landmarks(60, [-5.0; 3], [5.0; 3], 33);
     let dir = std::env::temp_dir().join(format!("fif-io-fifo-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let field: Field<f64> = Field::build(
+    let field: Field<f64> = build(
         QuadraticVisibility::new(0.785, 0.5).unwrap().into(),
         FactorKind::Information,
-        lattice(),
         &lm,
-        &AllLandmarks,
-        BuildOptions::default(),
-    )
-    .unwrap();
+    );
     let bytes = field.to_bytes();
     let fifo = dir.join("pipe.fif");
     let made = std::process::Command::new("mkfifo").arg(&fifo).status();
