@@ -34,13 +34,10 @@ pub fn load_gp_params(path: Option<&Path>) -> CliResult<Option<GpParams>> {
         .map_err(|e| e.to_string())
 }
 
-/// Largest difference (deg) between the camera's half FoV and a GP's `hfov_deg`.
-pub const GP_FOV_TOLERANCE_DEG: f64 = 0.01;
-
 /// The camera and visibility model that `spec` and `files` ask for (`None` for `pc`). Refuses
-/// what would otherwise be silently ignored: `--gp-params` with a model other than `gp`, and a
-/// camera whose half FoV differs from the GP parameters' `hfov_deg` (the GP's visibility is fitted
-/// for one FoV; it would not follow the camera).
+/// what would otherwise be silently ignored: `--gp-params` with a model other than `gp`, and (in
+/// `fif_core::ModelSpec::visibility`, as every front end) a `--camera` whose half FoV differs from
+/// the GP parameters' `hfov_deg`.
 pub fn resolve_model(
     spec: &ModelSpec,
     files: &ModelFiles,
@@ -53,24 +50,19 @@ pub fn resolve_model(
         ));
     }
     let gp = load_gp_params(files.gp_params.as_deref())?;
-    let model = spec
-        .visibility(&camera, gp.as_ref())
-        .map_err(|e| match &files.gp_params {
-            Some(p) => format!("--model {spec} with --gp-params {}: {e}", p.display()),
-            None => format!("--model {spec}: {e}"),
-        })?;
-    if let Some(VisibilityModel::Gp(g)) = &model
-        && let Some(cam_path) = &files.camera
-    {
-        let cam_deg = camera.half_hfov().to_degrees();
-        let gp_deg = g.params().hfov_deg;
-        if (cam_deg - gp_deg).abs() > GP_FOV_TOLERANCE_DEG {
-            return Err(format!(
-                "--camera {}: its half FoV atan(cx/fx) is {cam_deg:.4} deg, but the GP parameters of --model {spec} are fitted for hfov_deg {gp_deg} (the GP visibility does not follow the camera); fit parameters for this camera with `fif fit-gp --samples N --hfov-deg {cam_deg:.4} --out gp.json` and pass --gp-params gp.json",
-                cam_path.display()
-            ));
+    let given = files.camera.as_ref().map(|_| &camera);
+    let model = spec.visibility(given, gp.as_ref()).map_err(|e| {
+        let camera_part = match &files.camera {
+            Some(c) if matches!(e, fif_core::FifError::InvalidParameter { ref what, .. } if what.starts_with("camera")) => {
+                format!("--camera {}: ", c.display())
+            }
+            _ => String::new(),
+        };
+        match &files.gp_params {
+            Some(p) => format!("{camera_part}--model {spec} with --gp-params {}: {e}", p.display()),
+            None => format!("{camera_part}--model {spec}: {e}"),
         }
-    }
+    })?;
     Ok((camera, model))
 }
 

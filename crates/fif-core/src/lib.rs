@@ -84,7 +84,7 @@ pub use metric::{Metric, MetricValue};
 pub use pointcloud::PointCloudMap;
 pub use pose::Pose;
 pub use predicate::{AllLandmarks, DistanceRange, LandmarkSelector, ViewCone};
-pub use spec::ModelSpec;
+pub use spec::{GP_FOV_TOLERANCE_DEG, ModelSpec, check_gp_camera};
 pub use visibility::{
     GpParams, GpVisibility, PolynomialVisibility, VisibilityApprox, VisibilityModel,
 };

@@ -55,36 +55,72 @@ impl ModelSpec {
     }
 
     /// The visibility model (`None` for the point cloud). The quadratic and polynomial use
-    /// `alpha = atan(cx / fx)` of `camera`; the GP uses `gp_params` when given (its `n_samples`
-    /// must match), else the shipped parameters for `N_s`.
+    /// `alpha = atan(cx / fx)` of `camera` (the paper's camera, [`PinholeCamera::default`], when
+    /// none is given); the GP uses `gp_params` when given (its `n_samples` must match), else the
+    /// shipped parameters for `N_s`. A GP's visibility is fitted for one half FoV (`hfov_deg`)
+    /// and does not follow the camera, so a given camera whose half FoV differs from it by more
+    /// than [`GP_FOV_TOLERANCE_DEG`] is refused ([`check_gp_camera`]): every front end (CLI,
+    /// Python, harness) builds its model here and gets the same refusal.
     pub fn visibility(
         &self,
-        camera: &PinholeCamera,
+        camera: Option<&PinholeCamera>,
         gp_params: Option<&GpParams>,
     ) -> Result<Option<VisibilityModel>> {
+        let paper = PinholeCamera::default();
+        let lens = camera.unwrap_or(&paper);
         Ok(Some(match *self {
             ModelSpec::PointCloud => return Ok(None),
             ModelSpec::Quadratic { v_alpha, .. } => {
-                QuadraticVisibility::new(camera.half_hfov(), v_alpha)?.into()
+                QuadraticVisibility::new(lens.half_hfov(), v_alpha)?.into()
             }
             ModelSpec::Polynomial { order, .. } => {
-                fit_monotone_polynomial(order, camera.half_hfov(), PAPER_K_S)?
+                fit_monotone_polynomial(order, lens.half_hfov(), PAPER_K_S)?
                     .polynomial
                     .into()
             }
-            ModelSpec::Gp { n_samples, .. } => match gp_params {
-                Some(p) if p.n_samples != n_samples => {
-                    return Err(FifError::InvalidParameter {
-                        what: "GP parameter file field n_samples".into(),
-                        value: p.n_samples.to_string(),
-                        why: format!("the model asks for gp:{n_samples}"),
-                    });
+            ModelSpec::Gp { n_samples, .. } => {
+                let gp = match gp_params {
+                    Some(p) if p.n_samples != n_samples => {
+                        return Err(FifError::InvalidParameter {
+                            what: "GP parameter file field n_samples".into(),
+                            value: p.n_samples.to_string(),
+                            why: format!("the model asks for gp:{n_samples}"),
+                        });
+                    }
+                    Some(p) => GpVisibility::new(p.clone())?,
+                    None => GpVisibility::shipped(n_samples)?,
+                };
+                if let Some(c) = camera {
+                    check_gp_camera(gp.params(), c)?;
                 }
-                Some(p) => GpVisibility::new(p.clone())?.into(),
-                None => GpVisibility::shipped(n_samples)?.into(),
-            },
+                gp.into()
+            }
         }))
     }
+}
+
+/// Largest difference (deg) between a camera's half FoV and a GP's `hfov_deg`.
+pub const GP_FOV_TOLERANCE_DEG: f64 = 0.01;
+
+/// Refuses a camera whose half FoV `atan(cx / fx)` differs from the half FoV the GP parameters
+/// were fitted for (eq. `sigmoid_vis_func`'s `alpha`) by more than [`GP_FOV_TOLERANCE_DEG`]: the
+/// GP's visibility would silently describe another camera.
+pub fn check_gp_camera(params: &GpParams, camera: &PinholeCamera) -> Result<()> {
+    let cam_deg = camera.half_hfov().to_degrees();
+    if (cam_deg - params.hfov_deg).abs() <= GP_FOV_TOLERANCE_DEG {
+        return Ok(());
+    }
+    Err(FifError::InvalidParameter {
+        what: "camera half FoV atan(cx/fx)".into(),
+        value: format!("{cam_deg:.4} deg"),
+        why: format!(
+            "the GP parameters of gp:{} are fitted for hfov_deg {} and the GP visibility does not \
+             follow the camera; fit parameters for this camera (`fif fit-gp --samples {} \
+             --hfov-deg {cam_deg:.4} --out gp.json`, or `fif.fit_gp({}, hfov_deg={cam_deg:.4})` \
+             in Python) and pass them as the GP parameters",
+            params.n_samples, params.hfov_deg, params.n_samples, params.n_samples
+        ),
+    })
 }
 
 impl fmt::Display for ModelSpec {
@@ -193,5 +229,29 @@ mod tests {
         ] {
             assert!(s.parse::<ModelSpec>().is_err(), "{s}");
         }
+    }
+
+    #[test]
+    fn a_gp_model_refuses_a_given_camera_of_another_fov_and_takes_the_paper_camera() {
+        let spec: ModelSpec = "gp:30".parse().unwrap();
+        // The shipped parameters are fitted for the paper's camera (half FoV 45 deg).
+        assert!(spec.visibility(None, None).unwrap().is_some());
+        let paper = PinholeCamera::default();
+        assert!(spec.visibility(Some(&paper), None).unwrap().is_some());
+        // A 900 px wide camera with fx 320: half FoV atan(450 / 320) = 54.6 deg.
+        let wide = PinholeCamera {
+            cx: 450.0,
+            width: 900.0,
+            ..PinholeCamera::default()
+        };
+        let e = spec.visibility(Some(&wide), None).unwrap_err().to_string();
+        assert!(e.contains("54.5") && e.contains("hfov_deg 45"), "{e}");
+        assert!(e.contains("fit_gp") && e.contains("fit-gp"), "{e}");
+        // Parameters fitted for that FoV are accepted; the quadratic follows any camera.
+        let mut p = GpParams::shipped(30).unwrap();
+        p.hfov_deg = wide.half_hfov().to_degrees();
+        assert!(spec.visibility(Some(&wide), Some(&p)).unwrap().is_some());
+        let quad: ModelSpec = "quad:0.5".parse().unwrap();
+        assert!(quad.visibility(Some(&wide), None).unwrap().is_some());
     }
 }

@@ -51,6 +51,12 @@ const BRENT_XTOL: f64 = 1e-6;
 /// The range of variances the 2-D polish may visit (outside it a trial step counts as invalid).
 pub const VARIANCE_RANGE: (f64, f64) = (1e-12, 1e6);
 
+/// Most `N_s` a fit takes (the fit is O(N_s^3) per landmark and iteration): every front end
+/// (`fif fit-gp`, `fif.fit_gp`) refuses more through [`FitConfig::validate`].
+pub const MAX_FIT_SAMPLES: usize = 500;
+/// Most training landmarks of a fit.
+pub const MAX_FIT_LANDMARKS: usize = 100_000;
+
 /// What to fit: the sample count `N_s`, the training landmarks and the sigmoid target
 /// (eq. `sigmoid_vis_func`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -84,7 +90,8 @@ impl Default for FitConfig {
 }
 
 impl FitConfig {
-    /// Checks ranges: `n_samples >= 2`, `n_landmarks >= 1`, finite `k_s > 0`, `hfov_deg` in
+    /// Checks ranges: `n_samples` in 2..=[`MAX_FIT_SAMPLES`], `n_landmarks` in
+    /// 1..=[`MAX_FIT_LANDMARKS`], finite `k_s > 0`, `hfov_deg` in
     /// (0, 180), finite `noise >= 0`.
     pub fn validate(&self) -> Result<()> {
         if self.n_samples < 2 {
@@ -94,8 +101,19 @@ impl FitConfig {
                 "must be >= 2 (the length scale is undetermined otherwise)",
             ));
         }
-        if self.n_landmarks == 0 {
-            return Err(invalid("n_landmarks", 0, "must be >= 1"));
+        if self.n_samples > MAX_FIT_SAMPLES {
+            return Err(invalid(
+                "n_samples",
+                self.n_samples,
+                "must be <= 500 (the fit is cubic in N_s)",
+            ));
+        }
+        if self.n_landmarks == 0 || self.n_landmarks > MAX_FIT_LANDMARKS {
+            return Err(invalid(
+                "n_landmarks",
+                self.n_landmarks,
+                "must be in 1..=100000",
+            ));
         }
         if !(self.k_s.is_finite() && self.k_s > 0.0) {
             return Err(invalid("k_s", self.k_s, "must be finite and > 0"));
@@ -588,10 +606,17 @@ pub fn fit_with_options(
 /// Writes `params` to `path` as pretty JSON (the format of `GpParams::from_json`), atomically
 /// through `fif_core::io::write_atomic`, after validating it.
 pub fn write_params(path: &Path, params: &GpParams) -> Result<()> {
-    params.validate(&path.display().to_string())?;
+    let text = params_json(params, &path.display().to_string())?;
+    fif_core::io::write_atomic(path, text.as_bytes())?;
+    Ok(())
+}
+
+/// The text of a GP parameter file (validated, pretty JSON with a final newline): what
+/// [`write_params`] writes and `fif_core::GpParams::from_json` reads; `source` names it in errors.
+pub fn params_json(params: &GpParams, source: &str) -> Result<String> {
+    params.validate(source)?;
     let mut text =
         serde_json::to_string_pretty(params).map_err(|e| GpFitError::Serialize(e.to_string()))?;
     text.push('\n');
-    fif_core::io::write_atomic(path, text.as_bytes())?;
-    Ok(())
+    Ok(text)
 }

@@ -24,8 +24,8 @@ mod optim;
 
 pub use error::{GpFitError, Result};
 pub use fit::{
-    FitConfig, FitOptions, FitReport, Fitter, LANDMARK_RADIUS, LandmarkFit, VARIANCE_RANGE, fit,
-    fit_one, fit_one_with, fit_with_options, landmark_bearings, quantile, sigmoid_targets,
-    write_params,
+    FitConfig, FitOptions, FitReport, Fitter, LANDMARK_RADIUS, LandmarkFit, MAX_FIT_LANDMARKS,
+    MAX_FIT_SAMPLES, VARIANCE_RANGE, fit, fit_one, fit_one_with, fit_with_options,
+    landmark_bearings, params_json, quantile, sigmoid_targets, write_params,
 };
 pub use lml::{MAX_RELATIVE_JITTER, PIVOT_FLOOR_FACTOR, log_marginal_likelihood};

@@ -82,7 +82,7 @@ def plan(info_map, eps, scene, start, goal, seconds, bounds):
         x, y, z, yaw = p[0], p[1], p[2], state[1].value
         ok = scene.signed_distance(np.array([[x, y, z]]))[0] >= RADIUS
         if ok:
-            ok = info_map.metric(camera_pose(x, y, z, yaw), "det") >= eps
+            ok = bool(eps.admits_on(info_map, camera_pose(x, y, z, yaw)))
         checks[0] += 1
         checks[1] += time.perf_counter() - t0
         return bool(ok)
@@ -112,7 +112,7 @@ def localizable(info_map, eps, scene, x, y, z):
     if scene.signed_distance(np.array([[x, y, z]]))[0] < RADIUS:
         return None
     for yaw in np.deg2rad(np.arange(-180, 180, 10)):
-        if info_map.metric(camera_pose(x, y, z, yaw), "det") >= eps:
+        if eps.admits_on(info_map, camera_pose(x, y, z, yaw)):
             return float(yaw)
     return None
 
@@ -154,7 +154,7 @@ def main():
     cloud = fif.PointCloud(lm, range=(0.1, 30.0))
     eps = fif.threshold("gp:70", "det", m=10, d_min=1.0, d_max=3.0)
     print(f"{len(lm)} landmarks; field {field.model} over {field.lattice[3]} points built in {build_s:.1f} s "
-          f"({field.nbytes / 1e6:.0f} MB); eps(det) = {eps:.3g}")
+          f"({field.nbytes / 1e6:.0f} MB); eps({eps.metric}) = {eps.value:.3g}")
     start, goal = None, None
     for x, y in ((3.0, 3.0), (3.0, 15.0), (6.0, 27.0)):
         yaw = localizable(field, eps, scene, x, y, 2.5)

@@ -38,7 +38,7 @@ pub fn threshold(
     }
     let camera = camera.map_or_else(PinholeCamera::default, |c| c.inner);
     let s = fif_sim::threshold_landmark_sets(m, d_min, d_max, camera.half_hfov(), sets, seed);
-    let est = match spec.visibility(&camera, None).map_err(to_py)? {
+    let est = match spec.visibility(Some(&camera), None).map_err(to_py)? {
         None => information_threshold(&s, metric, |x| {
             PointCloudMap::new(x.to_vec(), camera, AllLandmarks, 1.0)
         }),
@@ -53,6 +53,33 @@ pub fn threshold(
     }
     .map_err(to_py)?;
     Ok(est.epsilon)
+}
+
+/// Fits the GP visibility's hyperparameters for `samples` axes and a camera of half FoV
+/// `hfov_deg` (the `fif fit-gp` twin, the same limits): the JSON text of a GP parameter file, for
+/// `Field.build(..., gp_params=...)`. Seeded; the GIL is released during the fit.
+#[pyfunction]
+#[pyo3(signature = (samples, hfov_deg=45.0, landmarks=1000, seed=0, k_s=15.0))]
+pub fn fit_gp(
+    py: Python<'_>,
+    samples: usize,
+    hfov_deg: f64,
+    landmarks: usize,
+    seed: u64,
+    k_s: f64,
+) -> PyResult<String> {
+    let config = fif_gp::FitConfig {
+        n_samples: samples,
+        n_landmarks: landmarks,
+        seed,
+        k_s,
+        hfov_deg,
+        ..Default::default()
+    };
+    let report = py
+        .detach(|| fif_gp::fit(&config, None))
+        .map_err(|e| value_error(e.to_string()))?;
+    fif_gp::params_json(&report.params, "fit_gp").map_err(|e| value_error(e.to_string()))
 }
 
 /// The information potential of Sec. V-B at each metric value: `0` above `epsilon`,

@@ -18,6 +18,7 @@ fn _fif(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<extras::Scene>()?;
     m.add_function(wrap_pyfunction!(extras::threshold, m)?)?;
     m.add_function(wrap_pyfunction!(extras::potential, m)?)?;
+    m.add_function(wrap_pyfunction!(extras::fit_gp, m)?)?;
     m.add(
         "FieldFileError",
         m.py().get_type::<errors::FieldFileError>(),

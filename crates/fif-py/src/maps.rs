@@ -110,6 +110,26 @@ enum Outside {
     Nan,
 }
 
+/// What a batch gives at a pose where the metric is undefined (log det at det <= 0).
+#[derive(Clone, Copy, PartialEq)]
+enum Degenerate {
+    /// numpy's value (`fif_core::metric::undefined_value`: -inf at det = 0, NaN below), NaN
+    /// gradients.
+    Value,
+    /// Raise `ValueError` naming the pose.
+    Raise,
+}
+
+fn degenerate_mode(s: &str) -> PyResult<Degenerate> {
+    match s {
+        "value" => Ok(Degenerate::Value),
+        "raise" => Ok(Degenerate::Raise),
+        _ => Err(value_error(format!(
+            "degenerate must be 'value' or 'raise', got '{s}'"
+        ))),
+    }
+}
+
 fn outside_mode(s: &str) -> PyResult<Outside> {
     match s {
         "raise" => Ok(Outside::Raise),
@@ -118,6 +138,13 @@ fn outside_mode(s: &str) -> PyResult<Outside> {
             "outside must be 'raise' or 'nan', got '{s}'"
         ))),
     }
+}
+
+fn policy(outside: &str, degenerate: &str) -> PyResult<Policy> {
+    Ok(Policy {
+        outside: outside_mode(outside)?,
+        degenerate: degenerate_mode(degenerate)?,
+    })
 }
 
 fn query_at(s: &str) -> PyResult<QueryAt> {
@@ -130,17 +157,28 @@ fn query_at(s: &str) -> PyResult<QueryAt> {
     }
 }
 
-/// Per-pose results of a batch: `k` numbers per pose, NaN for outside poses when allowed. The
-/// poses go through `fif_core::batch::map_poses` (in parallel for large batches), with the GIL
-/// released.
+/// How a batch answers the poses where no number can be computed.
+#[derive(Clone, Copy)]
+struct Policy {
+    outside: Outside,
+    degenerate: Degenerate,
+}
+
+/// Per-pose results of a batch: `k` numbers per pose; NaN for outside poses, and numpy's value
+/// for degenerate ones (then NaN for the rest of the row), where the policy allows. The poses go
+/// through `fif_core::batch::map_poses` (in parallel for large batches), with the GIL released.
 fn batch<M: InformationMap + Sync + ?Sized>(
     py: Python<'_>,
     map: &M,
     poses: &[Pose],
     k: usize,
-    outside: Outside,
+    policy: Policy,
     one: impl Fn(&M, &Pose, &mut [f64]) -> fif_core::error::Result<()> + Sync,
 ) -> PyResult<Vec<f64>> {
+    let Policy {
+        outside,
+        degenerate,
+    } = policy;
     let rows = py.detach(|| {
         fif_core::batch::map_poses(map, poses, |m, p| {
             let mut row = vec![0.0; k];
@@ -159,6 +197,15 @@ fn batch<M: InformationMap + Sync + ?Sized>(
                     "poses row {i}: {e} (pass outside='nan' to get NaN rows instead)"
                 )));
             }
+            Err(e @ FifError::DegenerateFim { .. }) if degenerate == Degenerate::Value => {
+                out.push(fif_core::metric::undefined_value(&e).unwrap_or(f64::NAN));
+                out.extend(std::iter::repeat_n(f64::NAN, k - 1));
+            }
+            Err(e @ FifError::DegenerateFim { .. }) => {
+                return Err(value_error(format!(
+                    "poses row {i}: {e} (pass degenerate='value' to get -inf / NaN there instead)"
+                )));
+            }
             Err(e) => return Err(value_error(format!("poses row {i}: {e}"))),
         }
     }
@@ -172,12 +219,16 @@ fn fim_batch<'py, M: InformationMap + Sync + ?Sized>(
     poses: &[Pose],
     outside: Outside,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let policy = Policy {
+        outside,
+        degenerate: Degenerate::Raise,
+    };
     if !map.provides_fim() {
         return Err(value_error(
             "this map stores trace factors only: use metric(poses, 'trace')",
         ));
     }
-    let v = batch(py, map, poses, 36, outside, |m, p, row| {
+    let v = batch(py, map, poses, 36, policy, |m, p, row| {
         let f = m.fim(p)?;
         for k in 0..36 {
             row[k] = f[(k / 6, k % 6)];
@@ -195,18 +246,18 @@ fn metric_batch<'py, M: InformationMap + Sync + ?Sized>(
     poses: &[Pose],
     metric: &str,
     grad: bool,
-    outside: Outside,
+    policy: Policy,
 ) -> PyResult<Bound<'py, PyAny>> {
     let metric: Metric = metric.parse().map_err(to_py)?;
     let n = poses.len();
     if !grad {
-        let v = batch(py, map, poses, 1, outside, |m, p, row| {
+        let v = batch(py, map, poses, 1, policy, |m, p, row| {
             row[0] = metric.eval(m, p)?;
             Ok(())
         })?;
         return Ok(PyArray1::from_vec(py, v).into_any());
     }
-    let v = batch(py, map, poses, 7, outside, |m, p, row| {
+    let v = batch(py, map, poses, 7, policy, |m, p, row| {
         let g = metric.eval_with_gradient(m, p)?;
         row[0] = g.value;
         for j in 0..3 {
@@ -343,13 +394,13 @@ impl Field {
         progress: bool,
     ) -> PyResult<Self> {
         let spec: ModelSpec = model.parse().map_err(to_py)?;
-        let camera = camera.map_or_else(PinholeCamera::default, |c| c.inner);
+        let camera = camera.map(|c| c.inner);
         let gp = match gp_params {
             Some(text) => Some(fif_core::GpParams::from_json(text, "gp_params").map_err(to_py)?),
             None => None,
         };
         let vis = spec
-            .visibility(&camera, gp.as_ref())
+            .visibility(camera.as_ref(), gp.as_ref())
             .map_err(to_py)?
             .ok_or_else(|| value_error("model 'pc' has no field: use fif.PointCloud"))?;
         let kind = spec
@@ -423,7 +474,7 @@ impl Field {
     }
 
     /// A metric at `poses`; with `grad`, `(value, dt_wc, dtheta)`.
-    #[pyo3(signature = (poses, shape, metric, grad=false, at="trilinear", outside="raise"))]
+    #[pyo3(signature = (poses, shape, metric, grad=false, at="trilinear", outside="raise", degenerate="value"))]
     fn _metric<'py>(
         &self,
         py: Python<'py>,
@@ -433,11 +484,12 @@ impl Field {
         grad: bool,
         at: &str,
         outside: &str,
+        degenerate: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (p, at, o) = (
             poses_arg(&poses, &shape)?,
             query_at(at)?,
-            outside_mode(outside)?,
+            policy(outside, degenerate)?,
         );
         with_query!(self, at, |q| metric_batch(py, &q, &p, metric, grad, o))
     }
@@ -576,7 +628,7 @@ impl PointCloud {
         )
     }
 
-    #[pyo3(signature = (poses, shape, metric, grad=false, at="direct", outside="raise"))]
+    #[pyo3(signature = (poses, shape, metric, grad=false, at="direct", outside="raise", degenerate="value"))]
     fn _metric<'py>(
         &self,
         py: Python<'py>,
@@ -586,6 +638,7 @@ impl PointCloud {
         grad: bool,
         at: &str,
         outside: &str,
+        degenerate: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         direct_only(at)?;
         metric_batch(
@@ -594,7 +647,7 @@ impl PointCloud {
             &poses_arg(&poses, &shape)?,
             metric,
             grad,
-            outside_mode(outside)?,
+            policy(outside, degenerate)?,
         )
     }
 

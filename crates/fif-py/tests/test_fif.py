@@ -86,12 +86,22 @@ def test_point_cloud_equals_the_cli(tmp_path, fif_cli, landmarks, poses):
 def test_threshold_equals_the_cli(fif_cli):
     text = run(fif_cli, "threshold", "--model", "gp:70", "--metric", "det", "--seed", "3")
     eps_cli = float(text.strip().splitlines()[1].split(",")[7])
-    assert fif.threshold("gp:70", "det", seed=3) == eps_cli
+    assert float(fif.threshold("gp:70", "det", seed=3)) == eps_cli
 
 
+@pytest.mark.parametrize("kind", ["field", "point cloud"])
 @pytest.mark.parametrize("metric", ["logdet", "trace", "mineig"])
-def test_gradients_match_central_differences(landmarks, poses, metric):
-    field = fif.Field.build(landmarks, "gp:30", **BOX)
+def test_gradients_match_central_differences(landmarks, poses, metric, kind):
+    # The point cloud's gradient holds the visible set fixed, which is what a central difference
+    # at this step sees (no landmark crosses the image border within 1e-6); its rotation
+    # gradient is exactly 0 (eq. global_fim_eq depends on the position only for a fixed set).
+    if kind == "field":
+        field = fif.Field.build(landmarks, "gp:30", **BOX)
+    else:
+        field = fif.PointCloud(landmarks)
+        finite = np.isfinite(field.metric(poses, "logdet"))
+        assert finite.sum() >= 8, "the pose fixture has too few localizable poses"
+        poses = poses[finite]
     mats = to_matrices(poses[:8])
     v, dp, dr = field.metric(mats, metric, grad=True)
     h = 1e-6

@@ -8,10 +8,9 @@ use clap::Args;
 use crate::args::{count_in, float_in};
 use crate::util::{CliResult, progress, shown};
 
-/// Most N_s a fit takes (the fit is O(N_s^3) per landmark and iteration).
-pub const MAX_FIT_SAMPLES: u64 = 500;
-/// Most training landmarks.
-pub const MAX_FIT_LANDMARKS: u64 = 100_000;
+/// The fitter's limits (`fif_gp::FitConfig::validate`), as clap bounds.
+const MAX_FIT_SAMPLES: u64 = fif_gp::MAX_FIT_SAMPLES as u64;
+const MAX_FIT_LANDMARKS: u64 = fif_gp::MAX_FIT_LANDMARKS as u64;
 
 /// `fif fit-gp` arguments.
 #[derive(Args, Debug)]

@@ -117,3 +117,35 @@ impl FromStr for Metric {
             })
     }
 }
+
+/// The value a metric takes where eq. `fim_opt` leaves it undefined, as numpy's `log` gives it:
+/// `log det` at `det = 0` is `-inf`, below 0 (or NaN) it is NaN. A batch front end answers a
+/// degenerate pose with this value instead of failing the whole batch; `None` for any other
+/// error (it is not a value).
+pub fn undefined_value(e: &FifError) -> Option<f64> {
+    match e {
+        FifError::DegenerateFim { det, .. } => Some(det.ln()),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_undefined_log_det_is_minus_infinity_at_zero_and_nan_below_as_numpy_gives_it() {
+        let zero = Metric::LogDet.of(&Matrix6::zeros()).unwrap_err();
+        assert_eq!(undefined_value(&zero), Some(f64::NEG_INFINITY));
+        let mut negative = Matrix6::identity();
+        negative[(0, 0)] = -1.0;
+        let e = Metric::LogDet.of(&negative).unwrap_err();
+        assert!(undefined_value(&e).unwrap().is_nan());
+        assert_eq!(undefined_value(&FifError::EmptyLandmarks), None);
+        // Defined where det > 0.
+        assert_eq!(
+            Metric::LogDet.of(&(Matrix6::identity() * 2.0)).unwrap(),
+            6.0 * 2f64.ln()
+        );
+    }
+}

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as _np
 
 from . import _fif
-from ._fif import Camera, FieldFileError, Model, Scene, __version__
+from ._fif import Camera, FieldFileError, Model, Scene, __version__, fit_gp
 
 __all__ = [
     "Camera",
@@ -31,7 +31,9 @@ __all__ = [
     "Scene",
     "FieldFileError",
     "threshold",
+    "Threshold",
     "potential",
+    "fit_gp",
     "METRICS",
     "__version__",
 ]
@@ -93,14 +95,21 @@ class _Map:
         out = self._inner._fim(flat, shape, at or self._default_at, outside)
         return _unbatch(out, single)
 
-    def metric(self, poses, metric="logdet", grad=False, at=None, outside="raise"):
+    def metric(self, poses, metric="logdet", grad=False, at=None, outside="raise", degenerate="value"):
         """A metric (``"det"``, ``"logdet"``, ``"mineig"``, ``"trace"``) at ``poses``: shape ``(M,)``.
 
         With ``grad=True``, ``(value (M,), dt_wc (M, 3), dtheta (M, 3))``: the analytic
         gradient with respect to ``t_wc`` and to ``R_wc <- Exp(dtheta) R_wc``.
+
+        ``degenerate``: where the metric is undefined at a pose (``"logdet"`` where det <= 0, e.g.
+        too few landmarks in view), ``"value"`` (default) gives numpy's ``log``: ``-inf`` at
+        det = 0, NaN below, and NaN gradients, so one such pose never fails the batch
+        (``numpy.isfinite`` is the mask); ``"raise"`` raises ``ValueError`` naming the pose.
         """
         flat, shape, single = _poses(poses)
-        out = self._inner._metric(flat, shape, metric, grad, at or self._default_at, outside)
+        out = self._inner._metric(
+            flat, shape, metric, grad, at or self._default_at, outside, degenerate
+        )
         return _unbatch(out, single)
 
     def trace(self, poses, grad=False, at=None, outside="raise"):
@@ -215,7 +224,17 @@ class Field(_Map):
 
 
 class PointCloud(_Map):
-    """The exact map: every landmark through the pinhole camera (linear in the landmarks)."""
+    """The exact map: every landmark through the pinhole camera (linear in the landmarks).
+
+    Its gradients (``metric(..., grad=True)``) hold the visible set fixed: they are the exact
+    derivative of the point cloud's metric wherever no landmark crosses the image border or the
+    range limits, which is what a central difference at a small step sees (tested to 1e-6
+    relative). The rotation gradient is then exactly 0: with the visible set fixed, the FIM of
+    eq. ``global_fim_eq`` depends on the camera position only. The exact visibility is a step
+    function, so these gradients do not see landmarks entering or leaving the view, and a
+    finite difference over a step that crosses the border disagrees with them; the paper's
+    differentiable maps (:class:`Field`) are what a gradient-based planner should use.
+    """
 
     _default_at = "direct"
 
@@ -230,9 +249,56 @@ class PointCloud(_Map):
         return _unbatch(self._inner._visible_count(flat, shape), single)
 
 
-def threshold(model, metric="det", m=10, d_min=1.0, d_max=3.0, sets=50, seed=0, camera=None):
-    """The information threshold ``eps_FIM`` of Sec. V-B (as ``fif threshold``)."""
-    return _fif.threshold(str(model), metric, int(m), float(d_min), float(d_max), int(sets), int(seed), camera)
+class Threshold:
+    """The information threshold ``eps_FIM`` of Sec. V-B for one metric.
+
+    It knows its metric, so a comparison cannot mix a log det with a det: ``thr.admits(values)``
+    for values of ``thr.metric`` (``field.metric(poses, thr.metric)``), or ``thr.admits_on(map,
+    poses)``. ``float(thr)`` is the number. Comparing it directly with numbers raises
+    ``TypeError``.
+    """
+
+    __slots__ = ("value", "metric", "model")
+
+    def __init__(self, value, metric, model):
+        if metric not in METRICS:
+            raise ValueError(f"metric must be one of {METRICS}, got {metric!r}")
+        self.value = float(value)
+        self.metric = metric
+        self.model = str(model)
+
+    def admits(self, values):
+        """Whether each value (of this threshold's metric) reaches the threshold (NaN: False)."""
+        return _float64(values, "values") >= self.value
+
+    def admits_on(self, info_map, poses, at=None, outside="raise"):
+        """Whether ``info_map``'s metric reaches the threshold at each pose."""
+        return self.admits(info_map.metric(poses, self.metric, at=at, outside=outside))
+
+    def __float__(self):
+        return self.value
+
+    def _refuse(self, other):
+        raise TypeError(
+            f"compare values of metric {self.metric!r} through Threshold.admits(values) "
+            f"(or float(threshold)): a bare comparison cannot tell a log det from a det"
+        )
+
+    __lt__ = __le__ = __gt__ = __ge__ = _refuse
+    # Let numpy defer to the refusing comparisons instead of comparing element by element.
+    __array_ufunc__ = None
+
+    def __repr__(self):
+        return f"Threshold({self.value!r}, metric={self.metric!r}, model={self.model!r})"
+
+
+def threshold(model, metric="logdet", m=10, d_min=1.0, d_max=3.0, sets=50, seed=0, camera=None):
+    """The information threshold ``eps_FIM`` of Sec. V-B (as ``fif threshold``): a
+    :class:`Threshold` of ``metric``, whose default is ``metric()``'s (``"logdet"``)."""
+    value = _fif.threshold(
+        str(model), metric, int(m), float(d_min), float(d_max), int(sets), int(seed), camera
+    )
+    return Threshold(value, metric, model)
 
 
 def potential(values, epsilon, derivative=False):

@@ -13,6 +13,7 @@ ArrayLike = npt.ArrayLike
 Metric = Literal["det", "logdet", "mineig", "trace"]
 At = Literal["nearest", "trilinear", "direct"]
 Outside = Literal["raise", "nan"]
+Degenerate = Literal["value", "raise"]
 Vec3 = Sequence[float]
 
 class FieldFileError(ValueError): ...
@@ -41,12 +42,17 @@ class _Map:
     @overload
     def metric(
         self, poses: ArrayLike, metric: Metric = "logdet", grad: Literal[False] = False,
-        at: Optional[At] = None, outside: Outside = "raise",
+        at: Optional[At] = None, outside: Outside = "raise", degenerate: Degenerate = "value",
     ) -> np.ndarray: ...
     @overload
     def metric(
         self, poses: ArrayLike, metric: Metric, grad: Literal[True],
-        at: Optional[At] = None, outside: Outside = "raise",
+        at: Optional[At] = None, outside: Outside = "raise", degenerate: Degenerate = "value",
+    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+    @overload
+    def metric(
+        self, poses: ArrayLike, metric: Metric = "logdet", *, grad: Literal[True],
+        at: Optional[At] = None, outside: Outside = "raise", degenerate: Degenerate = "value",
     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def trace(
         self, poses: ArrayLike, grad: bool = False, at: Optional[At] = None, outside: Outside = "raise"
@@ -105,8 +111,22 @@ class Scene:
     def boxes(self) -> np.ndarray: ...
     def signed_distance(self, points: ArrayLike) -> np.ndarray: ...
 
+class Threshold:
+    value: float
+    metric: Metric
+    model: str
+    def __init__(self, value: float, metric: Metric, model: Union[str, Model]) -> None: ...
+    def admits(self, values: ArrayLike) -> np.ndarray: ...
+    def admits_on(
+        self, info_map: _Map, poses: ArrayLike, at: Optional[At] = None, outside: Outside = "raise"
+    ) -> np.ndarray: ...
+    def __float__(self) -> float: ...
+
 def threshold(
-    model: Union[str, Model], metric: Metric = "det", m: int = 10, d_min: float = 1.0,
+    model: Union[str, Model], metric: Metric = "logdet", m: int = 10, d_min: float = 1.0,
     d_max: float = 3.0, sets: int = 50, seed: int = 0, camera: Optional[Camera] = None,
-) -> float: ...
-def potential(values: ArrayLike, epsilon: float, derivative: bool = False) -> np.ndarray: ...
+) -> Threshold: ...
+def fit_gp(
+    samples: int, hfov_deg: float = 45.0, landmarks: int = 1000, seed: int = 0, k_s: float = 15.0
+) -> str: ...
+def potential(values: ArrayLike, epsilon: Union[float, Threshold], derivative: bool = False) -> np.ndarray: ...
