@@ -105,6 +105,11 @@ trajopt *ARGS:
 plan-eval *ARGS: setup
     cargo run --release -p fif-experiments --bin plan_eval -- --config experiments/config/plan_eval.toml --workers 2 {{ARGS}}
 
+# Section VI-B's claims and RRT* table under the analysis plan (experiments/config/planning_analysis.toml):
+# paired, stratified intervals, Holm, every sensitivity; from the committed per-run rows (seconds).
+planning-analysis *ARGS:
+    cargo run --release -p fif-experiments --bin planning_analysis -- {{ARGS}}
+
 # Issue 16's calibration, run before any information-aware planner: RRT* with No Info only in the
 # paper-like warehouse (5 seeds x 3 settings x 2 landmark sets), localized; the frozen rule: No Info
 # fails at least 40 % of its views in at least two of the three settings. Writes results/calibration/.

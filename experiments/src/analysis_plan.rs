@@ -6,13 +6,13 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// The plan file, relative to the repository root.
 pub const PLAN_FILE: &str = "experiments/config/planning_analysis.toml";
 
 /// The whole plan.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AnalysisPlan {
     /// The plan's version (a changed plan is a new version with its own commit).
@@ -36,7 +36,7 @@ pub struct AnalysisPlan {
 }
 
 /// The experimental design: every map solves the same problems.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Design {
     /// The fields that name an RRT* problem.
@@ -50,7 +50,7 @@ pub struct Design {
 }
 
 /// How a run without a path counts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum NoPath {
     /// A failed task: rate 1.0.
@@ -60,7 +60,7 @@ pub enum NoPath {
 }
 
 /// The endpoint.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Endpoint {
     /// `run`: a run's failure rate is its failed views over its views.
@@ -78,7 +78,7 @@ pub struct Endpoint {
 }
 
 /// The definitions of identical and inert runs.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunKinds {
     /// States equal to No Info's within this tolerance (position and yaw) make a run identical.
@@ -88,7 +88,7 @@ pub struct RunKinds {
 }
 
 /// The bootstrap.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bootstrap {
     /// `problems_within_strata`: problems resampled within their stratum, all maps jointly.
@@ -106,7 +106,7 @@ pub struct Bootstrap {
 }
 
 /// A map, or a list of maps, on one side of a claim.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Side {
     /// One map (or `information maps`, or a landmark set with `over`).
@@ -126,7 +126,7 @@ impl Side {
 }
 
 /// One claim of the family: `a - b > 0` is the paper's side.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Claim {
     /// A short id.
@@ -162,7 +162,7 @@ impl Claim {
 }
 
 /// The family and its correction.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Claims {
     /// `holm`.
@@ -176,7 +176,7 @@ pub struct Claims {
 }
 
 /// The descriptive rules.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Descriptive {
     /// The map expected to have the most RRT* runs without a path.
@@ -190,7 +190,7 @@ pub struct Descriptive {
 }
 
 /// A time-ratio rule.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeRule {
     /// The quantity compared (`total_optimisation_time`).
@@ -200,7 +200,7 @@ pub struct TimeRule {
 }
 
 /// One sensitivity analysis.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sensitivity {
     /// Its id.
@@ -214,7 +214,7 @@ pub struct Sensitivity {
 }
 
 /// The budget.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Budget {
     /// The main runs' RRT* time budget (s).
@@ -230,7 +230,7 @@ pub struct Budget {
 }
 
 /// The registration rule.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Registration {
     /// The reference pipeline.

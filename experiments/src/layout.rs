@@ -113,12 +113,14 @@ impl Layout {
 
     /// The results folder of `experiment`: `results/<experiment>/`, except the Section VI-B
     /// stages: `map_warehouse` in `results/warehouse/`, the planners in
-    /// `results/planning/<planner>/`, `plan_eval` in `results/planning/`.
+    /// `results/planning/<planner>/`, `plan_eval` in `results/planning/`, `planning_analysis` in
+    /// `results/planning/analysis/`.
     pub fn results(&self, experiment: &str) -> PathBuf {
         match experiment {
             "map_warehouse" => self.results.join("warehouse"),
             "rrt" | "trajopt" => self.planning(experiment),
             "plan_eval" => self.results.join("planning"),
+            "planning_analysis" => self.planning("analysis"),
             _ => self.results.join(experiment),
         }
     }

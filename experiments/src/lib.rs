@@ -30,6 +30,7 @@ pub mod pipeline;
 #[cfg(feature = "colmap")]
 pub mod plan_eval;
 pub mod planning;
+pub mod planning_analysis;
 pub mod precision;
 pub mod rrt;
 pub mod run_files;
@@ -103,7 +104,7 @@ impl MapName {
     /// The visibility model (None for PC), with the paper's camera and the shipped GP files.
     pub fn model(&self) -> Result<Option<VisibilityModel>, String> {
         self.spec
-            .visibility(&PinholeCamera::default(), None)
+            .visibility(Some(&PinholeCamera::default()), None)
             .map_err(|e| format!("{}: {e}", self.label))
     }
 

@@ -55,15 +55,9 @@ impl Args {
     /// The config file of `experiment`: `--config`, else `experiments/config/<experiment>.toml`
     /// under the current folder, else the one of the source tree this binary was built from.
     pub fn config_path(&self, experiment: &str) -> PathBuf {
-        if let Some(c) = &self.config {
-            return c.clone();
+        match &self.config {
+            Some(c) => c.clone(),
+            None => super::config::default_path(experiment),
         }
-        let here = PathBuf::from(format!("experiments/config/{experiment}.toml"));
-        if here.exists() {
-            return here;
-        }
-        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("config")
-            .join(format!("{experiment}.toml"))
     }
 }

@@ -88,6 +88,18 @@ pub fn set_overlay(set: &str) -> std::result::Result<toml::Table, String> {
     }
 }
 
+/// The config file of `experiment`: `experiments/config/<experiment>.toml` under the current
+/// folder, else the one of the source tree this binary was built from.
+pub fn default_path(experiment: &str) -> PathBuf {
+    let here = PathBuf::from(format!("experiments/config/{experiment}.toml"));
+    if here.exists() {
+        return here;
+    }
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("config")
+        .join(format!("{experiment}.toml"))
+}
+
 /// Reads `path` (and, when `quick`, its overlay, which must exist) into `C`, then lays each
 /// `--set` of `sets` over it (recorded in the merged text, so in the resume keys and run.json).
 pub fn load<C: DeserializeOwned>(path: &Path, quick: bool, sets: &[String]) -> Result<Loaded<C>> {

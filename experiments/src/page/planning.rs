@@ -11,7 +11,7 @@ use std::path::Path;
 use fif_report::Table;
 
 use super::run_line;
-use crate::interval::{Interval, RunCount, difference, rate};
+use crate::interval::{RunCount, rate};
 use crate::paper::{RRT_FAIL_RATE, warehouse_landmarks};
 use crate::planning::MapVariant;
 
@@ -66,16 +66,8 @@ fn load_runs(dir: &Path) -> Option<Vec<Run>> {
     )
 }
 
-fn pick(runs: &[Run], f: &dyn Fn(&Run) -> bool) -> Vec<RunCount> {
-    runs.iter().filter(|r| f(r)).map(|r| r.count).collect()
-}
-
 fn is_info(map: &str) -> bool {
     map != "No Info"
-}
-
-fn is_field(map: &str) -> bool {
-    map.starts_with("GP-") || map.starts_with("Quad-")
 }
 
 /// Section VI-B.
@@ -121,7 +113,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
             })
             .collect();
         rrt_table(dir, cond, &owned, &mut s);
-        claims(dir, cond, &owned, &mut s);
+        claims(dir, cond, &mut s);
     }
     for cond in ["paper-like", "dense"] {
         if !conds.iter().any(|c| c == cond) {
@@ -132,6 +124,7 @@ pub fn section(dir: &Path) -> Result<String, String> {
             );
         }
     }
+    planned_claims(dir, &mut s);
     s.push_str(&run_line(&dir.join("planning"), "rrt"));
     s.push('\n');
     s.push_str(&run_line(&dir.join("planning"), "trajopt"));
@@ -161,9 +154,11 @@ fn analysis_plan(s: &mut String) -> Result<(), String> {
          stratum jointly for every map (a paired, stratified bootstrap, {} resamples, seed {}); an \
          RRT* run without a path counts as a failed task, the paper's way (excluded, X) is shown \
          beside it; {} comparisons per condition under Holm at a familywise {}; sensitivities \
-         ({}) are shown, never deciding. **The tables and verdicts below predate the plan** \
-         (runs without a path left out, each map's runs resampled on their own); their \
-         recomputation under it is issue 24's next step.\n",
+         ({}) are shown, never deciding. The claims and the task-level RRT* table below are \
+         recomputed under it by `just planning-analysis` (`planning_analysis`, its run line \
+         below) from the committed per-run rows; **those rows predate the plan** (computed by \
+         the commits their run lines name, before the plan was written), so the plan fixes the \
+         analysis, not the data. The pooled tables beside the paper's are the paper's way.\n",
         crate::analysis_plan::PLAN_FILE,
         plan.version,
         plan.bootstrap.resamples,
@@ -357,70 +352,25 @@ fn calibration(dir: &Path, s: &mut String) {
     );
 }
 
-fn claim_line(s: &mut String, claim: &str, iv: Interval) {
-    let _ = writeln!(
-        s,
-        "| {claim} | {} | {} |",
-        iv.show(1),
-        iv.verdict_positive()
-    );
-}
-
-fn claims(dir: &Path, cond: &str, runs: &[Run], s: &mut String) {
-    s.push_str(
-        "| claim (difference in percentage points; > 0 is the paper's side) | ours [95 % interval] | verdict |\n|---|---|---|\n",
-    );
-    for planner in ["rrt", "trajopt"] {
-        let no = pick(runs, &|r| r.planner == planner && r.map == "No Info");
-        let info = pick(runs, &|r| r.planner == planner && is_info(&r.map));
-        if !no.is_empty() && !info.is_empty() {
-            claim_line(
-                s,
-                &format!(
-                    "{planner}: information lowers the failure rate (No Info - information maps)"
-                ),
-                difference(&no, &info, RESAMPLES, SEED + 1),
-            );
-        }
-    }
-    let r1 = pick(runs, &|r| r.planner == "rrt" && r.landmarks == "r1-a30");
-    let r2 = pick(runs, &|r| r.planner == "rrt" && r.landmarks == "r2-a20");
-    if !r1.is_empty() && !r2.is_empty() {
-        claim_line(
-            s,
-            "rrt: r1-a30 is harder than r2-a20 (r1-a30 - r2-a20)",
-            difference(&r1, &r2, RESAMPLES, SEED + 2),
-        );
-    }
-    let gp = pick(runs, &|r| r.planner == "rrt" && r.map == "GP-det");
-    for other in MapVariant::PAPER
-        .iter()
-        .filter(|m| is_field(m) && **m != "GP-det")
-    {
-        let o = pick(runs, &|r| r.planner == "rrt" && r.map == *other);
-        if !gp.is_empty() && !o.is_empty() {
-            claim_line(
-                s,
-                &format!("rrt: GP-det is the best field ({other} - GP-det)"),
-                difference(&o, &gp, RESAMPLES, SEED + 3),
-            );
-        }
-    }
-    for (pc, gp) in [("PC-det", "GP-det"), ("PC-trace", "GP-trace")] {
-        let a = pick(runs, &|r| r.planner == "trajopt" && r.map == pc);
-        let b = pick(runs, &|r| r.planner == "trajopt" && r.map == gp);
-        if !a.is_empty() && !b.is_empty() {
-            claim_line(
-                s,
-                &format!("trajopt: the differentiable map beats the point cloud ({pc} - {gp})"),
-                difference(&a, &b, RESAMPLES, SEED + 4),
-            );
-        }
-    }
-    s.push('\n');
+fn claims(dir: &Path, cond: &str, s: &mut String) {
     no_path_claim(dir, cond, s);
     speed_claims(dir, cond, s);
     inert_runs(dir, cond, s);
+}
+
+/// The analysis plan's claims and task-level table (`planning_analysis`'s section, made from
+/// its rows), with its run line.
+fn planned_claims(dir: &Path, s: &mut String) {
+    let folder = dir.join("planning").join("analysis");
+    s.push_str("### The claims under the analysis plan\n\n");
+    match std::fs::read_to_string(folder.join(crate::planning_analysis::ANALYSIS_MD)) {
+        Ok(text) => s.push_str(&text),
+        Err(_) => s.push_str(
+            "_The statistics step has not been run on these rows (`just planning-analysis`)._\n\n",
+        ),
+    }
+    s.push_str(&run_line(&dir.join("planning"), "analysis"));
+    s.push_str("\n\n");
 }
 
 fn no_path_claim(dir: &Path, cond: &str, s: &mut String) {
@@ -510,22 +460,7 @@ fn speed_claims(dir: &Path, cond: &str, s: &mut String) {
                 }
             );
         }
-        if let (Some(q), Some(n)) = (
-            mean_of(&t, cond, "Quad-trace-0.5", "time_per_evaluation_ms"),
-            mean_of(&t, cond, "No Info", "time_per_evaluation_ms"),
-        ) {
-            let r = q / n;
-            let _ = writeln!(
-                s,
-                "Quad-trace-0.5 vs No Info per cost evaluation: {r:.1}x (the paper: about 2x; rule: \
-                 1.5-3x): **{}**.\n",
-                if (1.5..=3.0).contains(&r) {
-                    "reproduced"
-                } else {
-                    "not reproduced"
-                }
-            );
-        }
+        quad_trace_time(&t, cond, s);
         if let (Some(pc), Some(gp)) = (
             mean_of(&t, cond, "PC-det", "iterations"),
             mean_of(&t, cond, "GP-det", "iterations"),
@@ -541,6 +476,34 @@ fn speed_claims(dir: &Path, cond: &str, s: &mut String) {
                 }
             );
         }
+    }
+}
+
+/// The paper's "about 2x" for Quad-trace-0.5 against No Info is total optimisation time: the
+/// plan's rule (`claims.descriptive.quad_trace_time`) compares that, with the time per
+/// evaluation as a second, descriptive row.
+fn quad_trace_time(t: &Table, cond: &str, s: &mut String) {
+    let Ok(plan) = crate::analysis_plan::AnalysisPlan::shipped() else {
+        return;
+    };
+    let [lo, hi] = plan.claims.descriptive.quad_trace_time.range;
+    let ratio = |col: &str| {
+        Some(mean_of(t, cond, "Quad-trace-0.5", col)? / mean_of(t, cond, "No Info", col)?)
+    };
+    if let Some(r) = ratio("time_s") {
+        let _ = writeln!(
+            s,
+            "Quad-trace-0.5 vs No Info, total optimisation time: {r:.2}x (the paper: about 2x; \
+             rule: {lo}-{hi}x): **{}**.{}\n",
+            if (lo..=hi).contains(&r) {
+                "reproduced"
+            } else {
+                "not reproduced"
+            },
+            ratio("time_per_evaluation_ms")
+                .map(|e| format!(" Per cost evaluation (descriptive): {e:.2}x."))
+                .unwrap_or_default()
+        );
     }
 }
 

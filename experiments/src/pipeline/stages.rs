@@ -185,5 +185,18 @@ fn planning_stages(quick: bool) -> Vec<Stage> {
         always: false,
         harness: true,
     });
+    // The statistics step under the analysis plan, over the localized runs.
+    s.push(Stage {
+        name: "planning_analysis",
+        binary: "planning_analysis",
+        args: q(config_arg("planning_analysis")),
+        inputs: vec![
+            layout.results("plan_eval").join("localization.csv"),
+            layout.results("rrt").join("summary.csv"),
+            PathBuf::from("experiments/config/planning_analysis.quick.toml"),
+        ],
+        always: false,
+        harness: true,
+    });
     s
 }
