@@ -111,6 +111,12 @@ pub enum FifError {
         /// the budget.
         budget: String,
     },
+    /// A long computation was stopped through its cancel flag (e.g. Ctrl-C in Python).
+    #[error("{what} was cancelled")]
+    Cancelled {
+        /// what was stopped.
+        what: String,
+    },
     /// The allocator refused memory that the budget allowed.
     #[error("out of memory allocating {bytes} bytes for {what}")]
     OutOfMemory {

@@ -226,3 +226,28 @@ fn a_field_reads_from_a_fifo_as_from_a_file() {
     writer.join().unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_set_cancel_flag_stops_the_build_and_a_clear_one_changes_nothing() {
+    use std::sync::atomic::AtomicBool;
+    let lm = uniform_landmarks(200, [-5.0; 3], [5.0; 3], 7);
+    let model: VisibilityModel = QuadraticVisibility::new(0.785, 0.5).unwrap().into();
+    let with_flag = |flag: &AtomicBool| {
+        Field::<f64>::build(
+            model.clone(),
+            FactorKind::Information,
+            lattice(),
+            &lm,
+            &AllLandmarks,
+            BuildOptions {
+                cancel: Some(flag),
+                ..BuildOptions::default()
+            },
+        )
+    };
+    let err = with_flag(&AtomicBool::new(true)).unwrap_err();
+    assert!(matches!(err, FifError::Cancelled { .. }), "{err}");
+    let clear = with_flag(&AtomicBool::new(false)).unwrap();
+    let plain: Field = build(model.clone(), FactorKind::Information, &lm);
+    assert_eq!(clear.data(), plain.data());
+}

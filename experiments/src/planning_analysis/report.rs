@@ -257,19 +257,23 @@ fn claims_table(plan: &AnalysisPlan, cond: &str, rows: &[&Row], s: &mut String) 
     let _ = writeln!(s, "{head}\n{rule}");
     let mut disagree = Vec::new();
     for r in &plan_rows {
+        let mc = if r.lo_mc_min.is_finite() && r.hi_mc_max.is_finite() {
+            format!(
+                "[{:.1}, {:.1}] / [{:.1}, {:.1}]",
+                r.lo_mc_min, r.lo_mc_max, r.hi_mc_min, r.hi_mc_max
+            )
+        } else {
+            "-".into()
+        };
         let _ = write!(
             s,
-            "| {} | {} - {} | {} | {:.4} | **{}** | [{:.1}, {:.1}] / [{:.1}, {:.1}] |",
+            "| {} | {} - {} | {} | {:.4} | **{}** | {mc} |",
             r.claim,
             r.a,
             r.b,
             show(r),
             r.p_one_sided,
-            r.verdict,
-            r.lo_mc_min,
-            r.lo_mc_max,
-            r.hi_mc_min,
-            r.hi_mc_max
+            r.verdict
         );
         for id in &sens {
             let other = rows.iter().find(|x| {
@@ -295,6 +299,11 @@ fn claims_table(plan: &AnalysisPlan, cond: &str, rows: &[&Row], s: &mut String) 
         }
         s.push('\n');
     }
+    footer(&plan_rows, &disagree, s);
+}
+
+/// The units of the plan's analysis and the sensitivities that disagree with it.
+fn footer(plan_rows: &[&&Row], disagree: &[String], s: &mut String) {
     let units: Vec<String> = plan_rows
         .iter()
         .map(|r| {

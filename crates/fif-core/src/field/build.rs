@@ -1,6 +1,6 @@
 //! Building and incrementally updating a field (Sec. V-A, "Offline processing vs. online update").
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
@@ -24,6 +24,9 @@ pub struct BuildOptions<'a> {
     pub memory_budget: Option<usize>,
     /// Precision of the per-point GEMM (default f64; see [`GemmPrecision`]).
     pub gemm: GemmPrecision,
+    /// Set from another thread to stop the build: the lattice points not yet started are
+    /// skipped and the build returns [`FifError::Cancelled`] (no field is returned).
+    pub cancel: Option<&'a AtomicBool>,
 }
 
 /// The first non-finite factor of `data`, as an error naming its lattice point.
@@ -61,6 +64,7 @@ fn accumulate<S: FactorScalar, P: LandmarkSelector + ?Sized>(
     overwrite: bool,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
     gemm: GemmPrecision,
+    cancel: Option<&AtomicBool>,
 ) {
     let stride = model.len() * kind.width();
     let inv_sigma2 = 1.0 / (sigma * sigma);
@@ -75,6 +79,9 @@ fn accumulate<S: FactorScalar, P: LandmarkSelector + ?Sized>(
             )
         },
         |(scratch, buf), (k, out)| {
+            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return;
+            }
             let t = lattice.point_flat(k);
             positional_factor(
                 model, kind, &t, landmarks, selector, inv_sigma2, scratch, buf,
@@ -146,7 +153,13 @@ impl<S: FactorScalar> Field<S> {
             true,
             options.progress,
             options.gemm,
+            options.cancel,
         );
+        if options.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(FifError::Cancelled {
+                what: "the field build".into(),
+            });
+        }
         check_finite(&lattice, stride, &data)?;
         Ok(Self {
             lattice,
@@ -181,6 +194,7 @@ impl<S: FactorScalar> Field<S> {
             false,
             None,
             GemmPrecision::F64,
+            None,
         );
         check_finite(&self.lattice, self.stride(), &self.data)?;
         self.provenance.net_landmarks += landmarks.len() as i64;
@@ -207,6 +221,7 @@ impl<S: FactorScalar> Field<S> {
             false,
             None,
             GemmPrecision::F64,
+            None,
         );
         check_finite(&self.lattice, self.stride(), &self.data)?;
         self.provenance.net_landmarks -= landmarks.len() as i64;

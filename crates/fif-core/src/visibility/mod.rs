@@ -140,6 +140,19 @@ impl VisibilityApprox for VisibilityModel {
     }
 }
 
+impl VisibilityModel {
+    /// Half the horizontal field of view (degrees) of the camera the model stands for: the
+    /// quadratic's `alpha` (eq. `quadratic_conditions`), the GP's `hfov_deg`; `None` for a
+    /// polynomial given by its coefficients, which names no camera.
+    pub fn half_fov_deg(&self) -> Option<f64> {
+        match self {
+            VisibilityModel::Quadratic(m) => Some(m.alpha().to_degrees()),
+            VisibilityModel::Polynomial(_) => None,
+            VisibilityModel::Gp(m) => Some(m.params().hfov_deg),
+        }
+    }
+}
+
 impl From<QuadraticVisibility> for VisibilityModel {
     fn from(m: QuadraticVisibility) -> Self {
         Self::Quadratic(m)
@@ -153,5 +166,26 @@ impl From<PolynomialVisibility> for VisibilityModel {
 impl From<GpVisibility> for VisibilityModel {
     fn from(m: GpVisibility) -> Self {
         Self::Gp(m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_fov_is_the_camera_the_model_was_made_for() {
+        let q: VisibilityModel = QuadraticVisibility::new(30f64.to_radians(), 0.5)
+            .map(Into::into)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!((q.half_fov_deg().unwrap_or(f64::NAN) - 30.0).abs() < 1e-12);
+        let g: VisibilityModel = GpVisibility::shipped(30)
+            .map(Into::into)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(g.half_fov_deg(), Some(45.0));
+        let p: VisibilityModel = PolynomialVisibility::constant(1.0)
+            .map(Into::into)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(p.half_fov_deg(), None);
     }
 }
