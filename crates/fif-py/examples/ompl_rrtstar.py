@@ -56,6 +56,29 @@ def face_landmarks(scene, n, rng):
     return points[keep], normals[keep]
 
 
+def _quat_mul(a, b):
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return (w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
+
+
+def _quat_of(r):
+    """Hamilton quaternion (w, x, y, z) of a rotation matrix with trace > -1 (e.g. R_BC)."""
+    w = np.sqrt(1.0 + np.trace(r)) / 2.0
+    return (w, (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w))
+
+
+Q_BC = tuple(float(v) for v in _quat_of(R_BC))
+
+
+def camera_pose7(x, y, z, yaw):
+    """The camera pose as 7 floats ``[x, y, z, qw, qx, qy, qz]`` (for ``metric_at``): the yaw
+    about z times the camera-in-body rotation, without building a matrix."""
+    c, s = np.cos(yaw / 2.0), np.sin(yaw / 2.0)
+    return (x, y, z) + _quat_mul((c, 0.0, 0.0, s), Q_BC)
+
+
 def camera_pose(x, y, z, yaw):
     c, s = np.cos(yaw), np.sin(yaw)
     m = np.eye(4)
@@ -82,7 +105,7 @@ def plan(info_map, eps, scene, start, goal, seconds, bounds):
         x, y, z, yaw = p[0], p[1], p[2], state[1].value
         ok = scene.signed_distance(np.array([[x, y, z]]))[0] >= RADIUS
         if ok:
-            ok = bool(eps.admits_on(info_map, camera_pose(x, y, z, yaw)))
+            ok = eps.admits_at(info_map, camera_pose7(x, y, z, yaw))
         checks[0] += 1
         checks[1] += time.perf_counter() - t0
         return bool(ok)

@@ -2,9 +2,14 @@
 //! `python/fif/__init__.py` normalises arguments (float64, contiguous, shapes) and documents the
 //! API; this module does the work, releasing the GIL and running batches in parallel.
 
+mod args;
+mod batch;
 mod errors;
 mod extras;
+mod field;
+mod interrupt;
 mod maps;
+mod pointcloud;
 mod poses;
 
 use pyo3::prelude::*;
@@ -13,8 +18,8 @@ use pyo3::prelude::*;
 fn _fif(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<maps::Camera>()?;
     m.add_class::<maps::Model>()?;
-    m.add_class::<maps::Field>()?;
-    m.add_class::<maps::PointCloud>()?;
+    m.add_class::<field::Field>()?;
+    m.add_class::<pointcloud::PointCloud>()?;
     m.add_class::<extras::Scene>()?;
     m.add_function(wrap_pyfunction!(extras::threshold, m)?)?;
     m.add_function(wrap_pyfunction!(extras::potential, m)?)?;

@@ -37,3 +37,23 @@ def test_timing_script_prints_the_table():
     assert r.returncode == 0, r.stderr[-2000:]
     rows = [l for l in r.stdout.splitlines() if l.startswith("| det") or l.startswith("| FIM")]
     assert len(rows) == 2 and "n/a" not in r.stdout, r.stdout
+
+
+def test_the_ompl_example_single_pose_path_is_the_matrix_pose(landmarks):
+    import importlib.util
+
+    import numpy as np
+
+    import fif
+
+    spec = importlib.util.spec_from_file_location("ompl_rrtstar", EXAMPLES / "ompl_rrtstar.py")
+    ex = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(ex)
+    except ImportError:
+        pytest.fail("the OMPL example needs ompl (requirements-dev.txt)")
+    field = fif.Field.build(landmarks, "gp:30", (-2, -2, -2), (2, 2, 2), 0.5)
+    for x, y, z, yaw in [(0.1, -0.3, 0.2, 0.0), (1.0, 0.5, -0.4, 2.5), (-1.2, 1.1, 0.9, -1.7)]:
+        want = field.metric(ex.camera_pose(x, y, z, yaw), "logdet")
+        got = field.metric_at(ex.camera_pose7(x, y, z, yaw), "logdet")
+        assert abs(got - want) <= 1e-9 * abs(want)

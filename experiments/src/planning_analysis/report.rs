@@ -220,10 +220,61 @@ pub fn markdown(plan: &AnalysisPlan, rows: &[Row]) -> String {
     if conditions.is_empty() {
         s.push_str("_No planning runs to analyse under the plan._\n\n");
     }
-    for cond in conditions {
-        let here: Vec<&Row> = rows.iter().filter(|r| r.condition == cond).collect();
+    for cond in &conditions {
+        let here: Vec<&Row> = rows.iter().filter(|r| r.condition == *cond).collect();
         claims_table(plan, cond, &here, &mut s);
         cells_table(cond, &here, &mut s);
+    }
+    if !conditions.is_empty() {
+        let _ = writeln!(
+            s,
+            "{README_HEADING}
+
+{}",
+            readme_table(plan, &conditions, rows)
+        );
+    }
+    s
+}
+
+/// The heading of the table that the repository README quotes.
+pub const README_HEADING: &str =
+    "#### Both conditions under the plan (the repository README quotes this table)";
+
+/// The plan's verdicts of both conditions side by side, one line per comparison: the table the
+/// repository README quotes (a test checks the copy against the committed section).
+pub fn readme_table(plan: &AnalysisPlan, conditions: &[&str], rows: &[Row]) -> String {
+    let mut s = String::from("| claim | a - b |");
+    for c in conditions {
+        let _ = write!(s, " {c} |");
+    }
+    s.push_str("\n|---|---|");
+    s.push_str(&"---|".repeat(conditions.len()));
+    s.push('\n');
+    let plan_rows = |cond: &str| -> Vec<&Row> {
+        rows.iter()
+            .filter(|r| r.kind == "claim" && r.analysis == "plan" && r.condition == cond)
+            .collect()
+    };
+    let Some(first) = conditions.first() else {
+        return s;
+    };
+    for r in plan_rows(first) {
+        let text = plan
+            .claims
+            .family
+            .iter()
+            .find(|c| c.id == r.claim)
+            .map_or(r.claim.as_str(), |c| c.text.as_str());
+        let _ = write!(s, "| {text} | {} - {} |", r.a, r.b);
+        for c in conditions {
+            let cell = plan_rows(c)
+                .into_iter()
+                .find(|x| x.claim == r.claim && x.a == r.a && x.b == r.b)
+                .map_or("-".into(), |x| format!("{} {}", show(x), x.verdict));
+            let _ = write!(s, " {cell} |");
+        }
+        s.push('\n');
     }
     s
 }
@@ -352,4 +403,36 @@ fn cells_table(cond: &str, rows: &[&Row], s: &mut String) {
         let _ = writeln!(s, "| {} | {} | {} | {paper}{x} |", r.b, r.a, show(r));
     }
     s.push('\n');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::README_HEADING;
+
+    /// `text` with every run of whitespace collapsed to one space.
+    fn flat(text: &str) -> String {
+        text.split_whitespace().collect::<Vec<_>>().join(" ")
+    }
+
+    #[test]
+    fn the_readme_quotes_the_committed_claims_under_the_plan() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let readme = flat(&std::fs::read_to_string(root.join("README.md")).expect("README"));
+        let md = root
+            .join("results/planning/analysis")
+            .join(super::super::ANALYSIS_MD);
+        let section = std::fs::read_to_string(&md).expect("the committed analysis section");
+        let table = section
+            .split(README_HEADING)
+            .nth(1)
+            .expect("the README table in the committed section");
+        let lines: Vec<&str> = table.lines().filter(|l| l.starts_with("| ")).collect();
+        assert!(lines.len() >= 12, "header and 11 comparisons: {lines:?}");
+        for l in lines {
+            assert!(
+                readme.contains(&flat(l)),
+                "README.md lacks (or contradicts):\n{l}"
+            );
+        }
+    }
 }

@@ -83,6 +83,8 @@ pub fn build_field(
         } else {
             fif_core::GemmPrecision::F64
         },
+        // Ctrl-C ends the process; nothing to clean up (the output is written atomically).
+        cancel: None,
     };
     let (l, lm) = (plan.lattice, landmarks);
     let field = if plan.f32 {

@@ -12,8 +12,15 @@ row ``[tx, ty, tz, qw, qx, qy, qz]`` (Hamilton quaternion of ``R_wc``, norm with
 respect to ``t_wc`` and to ``R_wc <- Exp(dtheta) R_wc``.
 
 Arrays of any real dtype (float32 included) and any memory layout are converted to contiguous
-float64. Batches release the GIL and run in parallel. A single pose (shape ``(7,)`` or ``(4, 4)``)
-gives results without the batch axis.
+float64. Batches release the GIL and run in parallel; a long batch or build stops on Ctrl-C. A
+single pose (shape ``(7,)`` or ``(4, 4)``) gives results without the batch axis; ``metric_at``
+answers one pose with plain floats at a fraction of a batch call's overhead (for a planner's
+validity checker).
+
+Threads: queries of one map may run from any number of threads at once. A field's update
+(``add_landmarks`` / ``remove_landmarks``) waits for the queries running at that moment and the
+queries started meanwhile wait for it, so every query sees the field before or after an update,
+never half of one. Maps pickle (a field as its file's bytes), so they go to worker processes.
 """
 
 from __future__ import annotations
@@ -112,6 +119,17 @@ class _Map:
         )
         return _unbatch(out, single)
 
+    def metric_at(self, pose, metric="logdet", grad=False, at=None, outside="raise", degenerate="value"):
+        """A metric at one pose ``[tx, ty, tz, qw, qx, qy, qz]`` (any sequence of 7 numbers):
+        a float, or with ``grad=True`` ``(value, (dx, dy, dz), (rx, ry, rz))`` of floats.
+
+        The same numbers as ``metric(pose, ...)`` (bit for bit) without building arrays; the
+        options are ``metric()``'s.
+        """
+        return self._inner.metric_at(
+            pose, metric, grad, at or self._default_at, outside, degenerate
+        )
+
     def trace(self, poses, grad=False, at=None, outside="raise"):
         """``metric(poses, "trace", ...)`` (the only metric of a trace field)."""
         return self.metric(poses, "trace", grad=grad, at=at, outside=outside)
@@ -176,6 +194,28 @@ class Field(_Map):
         return cls(inner)
 
     @classmethod
+    def from_bytes(cls, data):
+        """A field from the bytes of a field file (validated as :meth:`load` validates a file)."""
+        return cls(_fif.Field.from_bytes(bytes(data)))
+
+    def to_bytes(self):
+        """The field file's bytes (what :meth:`save` writes)."""
+        return self._inner.to_bytes()
+
+    def copy(self):
+        """An independent copy: updating one leaves the other unchanged."""
+        return Field(self._inner.copy())
+
+    def __copy__(self):
+        return self.copy()
+
+    def __deepcopy__(self, memo):
+        return self.copy()
+
+    def __reduce__(self):
+        return (Field.from_bytes, (self.to_bytes(),))
+
+    @classmethod
     def load(cls, path):
         """Loads a field file (checksum and header validated; ``FieldFileError`` if malformed)."""
         return cls(_fif.Field.load(str(path)))
@@ -203,6 +243,27 @@ class Field(_Map):
     def model(self):
         """The model string, e.g. ``"gp:70"`` or ``"quad-trace:0.5"``."""
         return self._inner.model
+
+    @property
+    def landmarks(self):
+        """Landmarks in the field: built with, plus added, minus removed."""
+        return self._inner.landmarks
+
+    @property
+    def sigma(self):
+        """The bearing noise sigma of the build."""
+        return self._inner.sigma
+
+    @property
+    def half_fov_deg(self):
+        """Half the horizontal FoV (degrees) of the camera the visibility model stands for
+        (``None`` for a polynomial given by its coefficients)."""
+        return self._inner.half_fov_deg
+
+    @property
+    def selector(self):
+        """The landmark predicate of the build, as the field file records it."""
+        return self._inner.selector
 
     @property
     def lattice(self):
@@ -239,9 +300,19 @@ class PointCloud(_Map):
     _default_at = "direct"
 
     def __init__(self, landmarks, camera=None, range=(0.0, float("inf")), sigma=1.0):
-        self._inner = _fif.PointCloud(
-            _points(landmarks, "landmarks"), camera, (float(range[0]), float(range[1])), float(sigma)
-        )
+        lm = _points(landmarks, "landmarks").copy()  # pickled as built, whatever the caller changes
+        self._args = (lm, camera, (float(range[0]), float(range[1])), float(sigma))
+        self._inner = _fif.PointCloud(*self._args)
+
+    def __reduce__(self):
+        return (PointCloud, self._args)
+
+    def __copy__(self):
+        # Immutable: a copy may be the same object.
+        return self
+
+    def __deepcopy__(self, memo):
+        return self
 
     def visible_count(self, poses):
         """Landmarks inside the image at each pose."""
@@ -274,6 +345,12 @@ class Threshold:
     def admits_on(self, info_map, poses, at=None, outside="raise"):
         """Whether ``info_map``'s metric reaches the threshold at each pose."""
         return self.admits(info_map.metric(poses, self.metric, at=at, outside=outside))
+
+    def admits_at(self, info_map, pose, at=None, outside="raise"):
+        """Whether ``info_map``'s metric reaches the threshold at one pose ``[tx, ty, tz, qw,
+        qx, qy, qz]``: a ``bool`` through :meth:`_Map.metric_at` (the fast path for a planner's
+        validity checker; NaN is False)."""
+        return info_map.metric_at(pose, self.metric, at=at, outside=outside) >= self.value
 
     def __float__(self):
         return self.value
