@@ -72,26 +72,54 @@ fn uints(t: &Table, path: &Path, name: &str) -> Result<Vec<u64>> {
 
 type Key = (String, String, String, u64, String);
 
+/// The columns that name a run in a planning table: its condition, setting, landmark set, map
+/// and seed.
+struct RunColumns {
+    condition: Vec<String>,
+    setting: Vec<String>,
+    set: Vec<String>,
+    map: Vec<String>,
+    seed: Vec<u64>,
+}
+
+impl RunColumns {
+    fn read(t: &Table, path: &Path) -> Result<Self> {
+        Ok(Self {
+            condition: strs(t, path, "condition")?,
+            setting: strs(t, path, "config")?,
+            set: strs(t, path, "landmarks")?,
+            map: strs(t, path, "map")?,
+            seed: uints(t, path, "seed")?,
+        })
+    }
+    /// The rows of `condition`.
+    fn rows_of<'a>(&'a self, condition: &'a str) -> impl Iterator<Item = usize> + 'a {
+        (0..self.condition.len()).filter(move |&i| self.condition[i] == condition)
+    }
+    /// Row `i`'s run key under `planner`.
+    fn key(&self, i: usize, planner: &str) -> Key {
+        (
+            planner.to_string(),
+            self.setting[i].clone(),
+            self.set[i].clone(),
+            self.seed[i],
+            self.map[i].clone(),
+        )
+    }
+}
+
 /// The runs of `condition` under the results root `results`: the localized runs, and the RRT*
 /// runs without a path from the planner's summary. `floors` are the inlier floors of
 /// `failures_at` (plan_eval's `sensitivity_inliers`, in its order).
 pub fn load(results: &Path, condition: &str, floors: &[u32]) -> Result<Outcomes> {
     let loc_path = results.join("planning").join("localization.csv");
     let t = Table::read_csv(&loc_path).map_err(|e| err(&loc_path, e))?;
-    let (planner, cond, setting, set, map) = (
-        strs(&t, &loc_path, "planner")?,
-        strs(&t, &loc_path, "condition")?,
-        strs(&t, &loc_path, "config")?,
-        strs(&t, &loc_path, "landmarks")?,
-        strs(&t, &loc_path, "map")?,
-    );
-    let (seed, views) = (
-        uints(&t, &loc_path, "seed")?,
-        uints(&t, &loc_path, "views")?,
-    );
+    let cols = RunColumns::read(&t, &loc_path)?;
+    let planner = strs(&t, &loc_path, "planner")?;
+    let views = uints(&t, &loc_path, "views")?;
     let at = strs(&t, &loc_path, "failures_at")?;
     let mut runs: BTreeMap<Key, RunOutcome> = BTreeMap::new();
-    for i in (0..cond.len()).filter(|&i| cond[i] == condition) {
+    for i in cols.rows_of(condition) {
         let failures = at[i]
             .split(';')
             .map(|s| s.trim().parse::<u64>())
@@ -110,13 +138,7 @@ pub fn load(results: &Path, condition: &str, floors: &[u32]) -> Result<Outcomes>
                     ),
                 )
             })?;
-        let key = (
-            planner[i].clone(),
-            setting[i].clone(),
-            set[i].clone(),
-            seed[i],
-            map[i].clone(),
-        );
+        let key = cols.key(i, &planner[i]);
         let run = RunOutcome {
             planner: key.0.clone(),
             setting: key.1.clone(),
@@ -147,22 +169,10 @@ fn add_no_path_runs(
 ) -> Result<()> {
     let path = results.join("planning").join("rrt").join("summary.csv");
     let t = Table::read_csv(&path).map_err(|e| err(&path, e))?;
-    let (cond, setting, set, map, found) = (
-        strs(&t, &path, "condition")?,
-        strs(&t, &path, "config")?,
-        strs(&t, &path, "landmarks")?,
-        strs(&t, &path, "map")?,
-        strs(&t, &path, "found")?,
-    );
-    let seed = uints(&t, &path, "seed")?;
-    for i in (0..cond.len()).filter(|&i| cond[i] == condition) {
-        let key = (
-            "rrt".to_string(),
-            setting[i].clone(),
-            set[i].clone(),
-            seed[i],
-            map[i].clone(),
-        );
+    let cols = RunColumns::read(&t, &path)?;
+    let found = strs(&t, &path, "found")?;
+    for i in cols.rows_of(condition) {
+        let key = cols.key(i, "rrt");
         match found[i].as_str() {
             "true" if runs.contains_key(&key) => {}
             "true" => {
