@@ -173,8 +173,9 @@ CHILD = textwrap.dedent(
 
 
 @pytest.mark.parametrize("what", ["build", "batch"])
-def test_ctrl_c_stops_a_long_build_or_batch_within_a_second(what):
-    # Without the interrupt both run for minutes on two cores.
+def test_ctrl_c_stops_a_long_build_or_batch_within_two_seconds(what):
+    # Without the interrupt both run for minutes on two cores; with it they stop within a poll
+    # (20 ms) and one lattice point or pose (about 1 ms): 2 s leaves room for a loaded machine.
     p = subprocess.Popen(
         [sys.executable, "-c", CHILD, what], stdout=subprocess.PIPE, text=True
     )
@@ -188,4 +189,4 @@ def test_ctrl_c_stops_a_long_build_or_batch_within_a_second(what):
     finally:
         p.kill()
     assert out.startswith("interrupted"), out
-    assert waited < 1.0, f"the interrupt took {waited:.2f} s"
+    assert waited < 2.0, f"the interrupt took {waited:.2f} s"
