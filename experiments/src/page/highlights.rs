@@ -88,22 +88,11 @@ pub fn section(dir: &Path) -> Result<String, String> {
 mod tests {
     use super::*;
 
-    /// `text` with every run of whitespace collapsed to one space.
-    fn flat(text: &str) -> String {
-        text.split_whitespace().collect::<Vec<_>>().join(" ")
-    }
-
     #[test]
     fn the_readme_quotes_the_highlights_of_the_committed_results() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let readme = flat(&std::fs::read_to_string(root.join("README.md")).expect("README"));
         let lines = lines(&root.join("results"));
         assert_eq!(lines.len(), 4, "every simulation summary is committed");
-        for l in lines {
-            assert!(
-                readme.contains(&flat(&l)),
-                "README.md lacks (or contradicts):\n{l}"
-            );
-        }
+        crate::readme_quote::assert_readme_quotes(&lines);
     }
 }

@@ -409,15 +409,9 @@ fn cells_table(cond: &str, rows: &[&Row], s: &mut String) {
 mod tests {
     use super::README_HEADING;
 
-    /// `text` with every run of whitespace collapsed to one space.
-    fn flat(text: &str) -> String {
-        text.split_whitespace().collect::<Vec<_>>().join(" ")
-    }
-
     #[test]
     fn the_readme_quotes_the_committed_claims_under_the_plan() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let readme = flat(&std::fs::read_to_string(root.join("README.md")).expect("README"));
         let md = root
             .join("results/planning/analysis")
             .join(super::super::ANALYSIS_MD);
@@ -428,11 +422,6 @@ mod tests {
             .expect("the README table in the committed section");
         let lines: Vec<&str> = table.lines().filter(|l| l.starts_with("| ")).collect();
         assert!(lines.len() >= 12, "header and 11 comparisons: {lines:?}");
-        for l in lines {
-            assert!(
-                readme.contains(&flat(l)),
-                "README.md lacks (or contradicts):\n{l}"
-            );
-        }
+        crate::readme_quote::assert_readme_quotes(&lines);
     }
 }
