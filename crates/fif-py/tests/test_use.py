@@ -3,6 +3,7 @@ plain floats, pickled into worker processes and copied, queried from threads whi
 updated, interrupted by Ctrl-C, and reporting what it was built from."""
 
 import copy
+import multiprocessing
 import pickle
 import signal
 import subprocess
@@ -71,8 +72,10 @@ def test_maps_pickle_and_copy_to_the_same_numbers(field, landmarks, poses, which
     for other in (pickle.loads(pickle.dumps(m)), copy.copy(m), copy.deepcopy(m)):
         assert type(other) is type(m)
         np.testing.assert_array_equal(other.metric(poses, "logdet"), want)
-    # Through worker processes (multiprocessing / joblib pickle their arguments).
-    with ProcessPoolExecutor(max_workers=2) as ex:
+    # Through worker processes (multiprocessing / joblib pickle their arguments), started by
+    # 'spawn': a forked child inherits no worker threads, so its large batches would wait for them.
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=2, mp_context=spawn) as ex:
         for got in ex.map(_logdet_of, [(m, poses[:10]), (m, poses[10:])]):
             np.testing.assert_array_equal(got, want[: len(got)] if len(got) == 10 else want[10:])
 

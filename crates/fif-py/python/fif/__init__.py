@@ -20,7 +20,8 @@ validity checker).
 Threads: queries of one map may run from any number of threads at once. A field's update
 (``add_landmarks`` / ``remove_landmarks``) waits for the queries running at that moment and the
 queries started meanwhile wait for it, so every query sees the field before or after an update,
-never half of one. Maps pickle (a field as its file's bytes), so they go to worker processes.
+never half of one. Maps pickle (a field as its file's bytes), so they go to worker processes
+(started with ``spawn`` or ``forkserver``: a forked child inherits no worker threads).
 """
 
 from __future__ import annotations
