@@ -4,7 +4,7 @@
 use fif_core::potential::InfoPotential;
 use fif_core::threshold::information_threshold;
 use fif_core::{AllLandmarks, DirectMap, Metric, ModelSpec, PinholeCamera, PointCloudMap};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 use crate::errors::{to_py, value_error};
@@ -152,20 +152,11 @@ impl Scene {
         py: Python<'py>,
         points: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        if points.shape()[1] != 3 {
-            return Err(value_error(format!(
-                "points must have shape (N, 3), got {:?}",
-                points.shape()
-            )));
-        }
-        let s = points
-            .as_slice()
-            .map_err(|e| value_error(format!("points: {e}")))?;
-        let v: Vec<f64> = s
-            .chunks_exact(3)
+        let v: Vec<f64> = crate::args::points(&points, "points")?
+            .iter()
             .map(|p| {
                 self.inner
-                    .signed_distance(&fif_scene::Vec3::new(p[0], p[1], p[2]))
+                    .signed_distance(&fif_scene::Vec3::new(p.x, p.y, p.z))
             })
             .collect();
         Ok(PyArray1::from_vec(py, v))
