@@ -404,4 +404,46 @@ impl AnyField {
             AnyField::F32(f) => f.write_to(out),
         }
     }
+
+    /// `f64` or `f32`, as the file header names it.
+    pub fn precision(&self) -> &'static str {
+        match self {
+            AnyField::F64(_) => <f64 as FactorScalar>::NAME,
+            AnyField::F32(_) => <f32 as FactorScalar>::NAME,
+        }
+    }
+}
+
+/// The field's accessors of either precision ([`Field`]'s of the same name).
+macro_rules! any_field_accessors {
+    ($($(#[$doc:meta])* $name:ident -> $ty:ty),* $(,)?) => {
+        impl AnyField {
+            $(
+                $(#[$doc])*
+                pub fn $name(&self) -> $ty {
+                    match self {
+                        AnyField::F64(f) => f.$name(),
+                        AnyField::F32(f) => f.$name(),
+                    }
+                }
+            )*
+        }
+    };
+}
+
+any_field_accessors! {
+    /// The lattice.
+    lattice -> &Lattice,
+    /// The visibility model.
+    model -> &VisibilityModel,
+    /// Information or trace factors.
+    kind -> FactorKind,
+    /// The bearing noise sigma.
+    sigma -> f64,
+    /// What it was built from.
+    provenance -> &FieldProvenance,
+    /// Bytes of factor storage.
+    factor_bytes -> usize,
+    /// Bytes per lattice point.
+    bytes_per_point -> usize,
 }

@@ -73,10 +73,7 @@ impl Field {
         py.detach(|| self.read().map(|g| f(&g)))
     }
     fn lattice(&self, py: Python<'_>) -> PyResult<Lattice> {
-        self.peek(py, |g| match g {
-            AnyField::F64(f) => *f.lattice(),
-            AnyField::F32(f) => *f.lattice(),
-        })
+        self.peek(py, |g| *g.lattice())
     }
     fn at(&self, at: &str) -> PyResult<FieldAt<'_>> {
         Ok(FieldAt {
@@ -89,18 +86,18 @@ impl Field {
             inner: RwLock::new(inner),
         }
     }
-    /// Adds (`sign` 1) or removes (-1) landmarks under the write lock, the GIL released.
+    /// Adds (`add`) or removes landmarks under the write lock, the GIL released.
     fn update(
         &self,
         py: Python<'_>,
         landmarks: &PyReadonlyArray2<'_, f64>,
-        sign: f64,
+        add: bool,
     ) -> PyResult<()> {
         let lm = points(landmarks, "landmarks")?;
         let sel = fif_core::AllLandmarks;
         py.detach(|| {
             let mut g = self.inner.write().map_err(|_| poisoned())?;
-            match (&mut *g, sign > 0.0) {
+            match (&mut *g, add) {
                 (AnyField::F64(f), true) => f.add_landmarks(&lm, &sel),
                 (AnyField::F32(f), true) => f.add_landmarks(&lm, &sel),
                 (AnyField::F64(f), false) => f.remove_landmarks(&lm, &sel),
@@ -108,40 +105,6 @@ impl Field {
             }
             .map_err(to_py)
         })
-    }
-    /// What the field's header says.
-    fn with<R: Send>(&self, py: Python<'_>, f: impl Fn(&dyn FieldInfo) -> R + Sync) -> PyResult<R> {
-        self.peek(py, |g| match g {
-            AnyField::F64(x) => f(x),
-            AnyField::F32(x) => f(x),
-        })
-    }
-}
-
-/// What a field reports about itself, for either precision.
-trait FieldInfo {
-    fn model(&self) -> &fif_core::VisibilityModel;
-    fn kind(&self) -> fif_core::FactorKind;
-    fn sigma(&self) -> f64;
-    fn provenance(&self) -> &fif_core::field::FieldProvenance;
-    fn factor_bytes(&self) -> usize;
-}
-
-impl<S: fif_core::field::FactorScalar> FieldInfo for fif_core::Field<S> {
-    fn model(&self) -> &fif_core::VisibilityModel {
-        fif_core::Field::model(self)
-    }
-    fn kind(&self) -> fif_core::FactorKind {
-        fif_core::Field::kind(self)
-    }
-    fn sigma(&self) -> f64 {
-        fif_core::Field::sigma(self)
-    }
-    fn provenance(&self) -> &fif_core::field::FieldProvenance {
-        fif_core::Field::provenance(self)
-    }
-    fn factor_bytes(&self) -> usize {
-        fif_core::Field::factor_bytes(self)
     }
 }
 
@@ -343,7 +306,7 @@ impl Field {
 
     /// Adds landmarks (all admitted; the factor is a sum over landmarks).
     fn add_landmarks(&self, py: Python<'_>, landmarks: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
-        self.update(py, &landmarks, 1.0)
+        self.update(py, &landmarks, true)
     }
 
     /// Removes landmarks that were added (all admitted).
@@ -352,13 +315,13 @@ impl Field {
         py: Python<'_>,
         landmarks: PyReadonlyArray2<'_, f64>,
     ) -> PyResult<()> {
-        self.update(py, &landmarks, -1.0)
+        self.update(py, &landmarks, false)
     }
 
     /// The model string.
     #[getter]
     fn model(&self, py: Python<'_>) -> PyResult<String> {
-        self.with(py, |f| {
+        self.peek(py, |f| {
             let name = fif_core::VisibilityApprox::name(f.model());
             if f.kind() == fif_core::FactorKind::Trace {
                 name.replacen(':', "-trace:", 1)
@@ -370,23 +333,23 @@ impl Field {
     /// Landmarks in the field: built with, plus added, minus removed.
     #[getter]
     fn landmarks(&self, py: Python<'_>) -> PyResult<i64> {
-        self.with(py, |f| f.provenance().net_landmarks)
+        self.peek(py, |f| f.provenance().net_landmarks)
     }
     /// The landmark predicate of the build, as the field file records it.
     #[getter]
     fn selector(&self, py: Python<'_>) -> PyResult<String> {
-        self.with(py, |f| f.provenance().selector.clone())
+        self.peek(py, |f| f.provenance().selector.clone())
     }
     /// The bearing noise sigma.
     #[getter]
     fn sigma(&self, py: Python<'_>) -> PyResult<f64> {
-        self.with(py, |f| f.sigma())
+        self.peek(py, |f| f.sigma())
     }
     /// Half the camera's horizontal FoV the visibility model stands for (degrees; `None` for a
     /// polynomial given by its coefficients).
     #[getter]
     fn half_fov_deg(&self, py: Python<'_>) -> PyResult<Option<f64>> {
-        self.with(py, |f| f.model().half_fov_deg())
+        self.peek(py, |f| f.model().half_fov_deg())
     }
     /// `(box_min, box_max, res, dims)` of the lattice.
     #[getter]
@@ -398,15 +361,12 @@ impl Field {
     /// `f64` or `f32`.
     #[getter]
     fn precision(&self, py: Python<'_>) -> PyResult<&'static str> {
-        self.peek(py, |g| match g {
-            AnyField::F64(_) => "f64",
-            AnyField::F32(_) => "f32",
-        })
+        self.peek(py, AnyField::precision)
     }
     /// Bytes of factor storage.
     #[getter]
     fn nbytes(&self, py: Python<'_>) -> PyResult<usize> {
-        self.with(py, |f| f.factor_bytes())
+        self.peek(py, |f| f.factor_bytes())
     }
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let (a, b, r, d) = self.lattice_box(py)?;

@@ -125,10 +125,7 @@ pub fn run(a: BuildArgs, ctx: Ctx) -> CliResult<()> {
     let field = build_field(&plan, &landmarks, &*selector, ctx)?;
     let secs = t0.elapsed().as_secs_f64();
     finish(out, |w| field.write_to(w))?;
-    let (bytes, per) = match &field {
-        AnyField::F64(f) => (f.factor_bytes(), f.bytes_per_point()),
-        AnyField::F32(f) => (f.factor_bytes(), f.bytes_per_point()),
-    };
+    let (bytes, per) = (field.factor_bytes(), field.bytes_per_point());
     say(
         &a.out,
         &format!(

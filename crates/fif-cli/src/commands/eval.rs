@@ -158,15 +158,14 @@ fn eval_field(a: &EvalArgs, path: &std::path::Path, poses: &[Pose]) -> CliResult
         &[("--poses", Some(&a.poses)), ("--field", Some(path))],
     )?;
     let field = AnyField::load(path).map_err(|e| e.to_string())?;
+    check_field_model(
+        a,
+        fif_core::VisibilityApprox::name(field.model()),
+        field.kind(),
+    )?;
     match &field {
-        AnyField::F64(f) => {
-            check_field_model(a, fif_core::VisibilityApprox::name(f.model()), f.kind())?;
-            write_rows(&mut out, &f.at(at), poses)?;
-        }
-        AnyField::F32(f) => {
-            check_field_model(a, fif_core::VisibilityApprox::name(f.model()), f.kind())?;
-            write_rows(&mut out, &f.at(at), poses)?;
-        }
+        AnyField::F64(f) => write_rows(&mut out, &f.at(at), poses)?,
+        AnyField::F32(f) => write_rows(&mut out, &f.at(at), poses)?,
     }
     out.commit().map_err(|e| e.to_string())
 }
