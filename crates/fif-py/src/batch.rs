@@ -1,6 +1,6 @@
 //! Queries over any map, batch or single pose: the map is reached through a [`Source`] (a
-//! field under its read lock, or the point cloud), batches run with the GIL released in chunks
-//! of [`CHUNK_POSES`] with a check for Ctrl-C between chunks, and every pose gets an answer
+//! field under its read lock, or the point cloud), batches run with the GIL released and stop
+//! on Ctrl-C ([`interruptible`]), and every pose gets an answer
 //! under the caller's [`Policy`] (a number, NaN, numpy's value of an undefined log, or an error
 //! naming the pose).
 
@@ -30,16 +30,17 @@ type RowFn<'a> = &'a (
             + Sync
     );
 
-/// Appends pose `i`'s answer to `out` under `policy`: its numbers; NaN for an outside pose and
+/// Appends the answer of pose `i` of a batch (`None`: the one pose of a single-pose call) to `out` under `policy`: its numbers; NaN for an outside pose and
 /// numpy's value of an undefined log det (then NaN for the rest of the row) where the policy
 /// allows; otherwise an error naming the pose.
 fn push_answer(
     out: &mut Vec<f64>,
-    i: usize,
+    i: Option<usize>,
     r: fif_core::error::Result<Vec<f64>>,
     k: usize,
     policy: Policy,
 ) -> PyResult<()> {
+    let who = || i.map_or_else(|| "pose".to_string(), |i| format!("poses row {i}"));
     match r {
         Ok(row) => out.extend(row),
         Err(FifError::OutsideField { .. }) if policy.outside == Outside::Nan => {
@@ -47,7 +48,8 @@ fn push_answer(
         }
         Err(e @ FifError::OutsideField { .. }) => {
             return Err(value_error(format!(
-                "poses row {i}: {e} (pass outside='nan' to get NaN rows instead)"
+                "{}: {e} (pass outside='nan' to get NaN rows instead)",
+                who()
             )));
         }
         Err(e @ FifError::DegenerateFim { .. }) if policy.degenerate == Degenerate::Value => {
@@ -56,10 +58,11 @@ fn push_answer(
         }
         Err(e @ FifError::DegenerateFim { .. }) => {
             return Err(value_error(format!(
-                "poses row {i}: {e} (pass degenerate='value' to get -inf / NaN there instead)"
+                "{}: {e} (pass degenerate='value' to get -inf / NaN there instead)",
+                who()
             )));
         }
-        Err(e) => return Err(value_error(format!("poses row {i}: {e}"))),
+        Err(e) => return Err(value_error(format!("{}: {e}", who()))),
     }
     Ok(())
 }
@@ -107,7 +110,7 @@ pub fn batch<S: Source>(
     };
     let mut out = Vec::with_capacity(poses.len() * k);
     for (i, r) in rows.into_iter().enumerate() {
-        push_answer(&mut out, i, r, k, policy)?;
+        push_answer(&mut out, Some(i), r, k, policy)?;
     }
     Ok(out)
 }
@@ -136,7 +139,7 @@ pub fn single<S: Source>(
 ) -> PyResult<Vec<f64>> {
     let r = with_map(py, src, |m| row_of(m, pose, k, one))?;
     let mut out = Vec::with_capacity(k);
-    push_answer(&mut out, 0, r, k, policy)?;
+    push_answer(&mut out, None, r, k, policy)?;
     Ok(out)
 }
 
