@@ -5,8 +5,11 @@ paper's Sec. VI-B) with OMPL's RRT*, whose state validity checker accepts a stat
 clear of the boxes AND the camera there localizes well enough: the information metric (det of
 the FIM) is at least the threshold ``eps`` of Sec. V-B. The same problem is solved with the field
 (``fif.Field``, constant time per check) and with the exact point cloud (``fif.PointCloud``,
-linear in the landmarks); planning time, validity checks and the time per check are printed, and
-the paths are drawn as an SVG top view.
+linear in the landmarks). A third run plans with the field the other way Sec. V-B offers: the
+information potential as the optimisation objective (path length plus the potential integrated
+along the path, OMPL's state-cost integral) and only the geometry as validity. Planning time,
+validity checks, the time per check and the share of each path's states that reach the threshold
+are printed, and the paths are drawn as an SVG top view.
 
     pip install ./crates/fif-py ompl
     python crates/fif-py/examples/ompl_rrtstar.py --seconds 5 --out rrt_top.svg
@@ -87,7 +90,47 @@ def camera_pose(x, y, z, yaw):
     return m
 
 
-def plan(info_map, eps, scene, start, goal, seconds, bounds):
+#: Weight of the information potential against path length (m) in the objective; the potential
+#: is 0 above the threshold and at most k_q eps^2 = 100 at a metric of 0 (fif-core's default k_q).
+POTENTIAL_WEIGHT = 0.05
+
+
+class InformationPotential(ob.StateCostIntegralObjective):
+    """The information potential of Sec. V-B (eq. ``info_pot_cost``) as an OMPL state cost:
+    zero where the field's metric clears ``eps``, growing quadratically below it; OMPL integrates
+    it along each motion (interpolated)."""
+
+    def __init__(self, si, info_map, eps):
+        super().__init__(si, True)
+        self._map, self._eps = info_map, eps
+        self._worst = float(fif.potential([0.0], eps)[0])
+
+    def stateCost(self, state):
+        p = state[0]
+        v = self._map.metric_at(camera_pose7(p[0], p[1], p[2], state[1].value), self._eps.metric,
+                                outside="nan")
+        c = float(fif.potential([v], self._eps)[0]) if np.isfinite(v) else self._worst
+        return ob.Cost(c)
+
+
+def admitted_share(info_map, eps, path, step=0.5):
+    """The share of states along ``path`` (every ``step`` m, yaw interpolated) that reach eps."""
+    ok = n = 0
+    for (a, b) in zip(path[:-1], path[1:]):
+        k = max(1, int(np.ceil(np.linalg.norm(np.subtract(b[:3], a[:3])) / step)))
+        for t in np.arange(k) / k:
+            x, y, z = (1 - t) * np.asarray(a[:3]) + t * np.asarray(b[:3])
+            dyaw = (b[3] - a[3] + np.pi) % (2 * np.pi) - np.pi
+            pose = camera_pose7(x, y, z, a[3] + t * dyaw)
+            ok += bool(eps.admits_at(info_map, pose, outside="nan"))
+            n += 1
+    return ok / max(n, 1)
+
+
+def plan(info_map, eps, scene, start, goal, seconds, bounds, objective="threshold"):
+    """RRT* from ``start`` to ``goal``: ``objective="threshold"`` keeps only states where the
+    metric reaches ``eps`` (validity) and minimises path length; ``"potential"`` keeps every
+    collision-free state and minimises length plus the information potential."""
     space = ob.CompoundStateSpace()
     r3 = ob.RealVectorStateSpace(3)
     b = ob.RealVectorBounds(3)
@@ -104,7 +147,7 @@ def plan(info_map, eps, scene, start, goal, seconds, bounds):
         p = state[0]
         x, y, z, yaw = p[0], p[1], p[2], state[1].value
         ok = scene.signed_distance(np.array([[x, y, z]]))[0] >= RADIUS
-        if ok:
+        if ok and objective == "threshold":
             ok = eps.admits_at(info_map, camera_pose7(x, y, z, yaw))
         checks[0] += 1
         checks[1] += time.perf_counter() - t0
@@ -117,7 +160,15 @@ def plan(info_map, eps, scene, start, goal, seconds, bounds):
         st[0][0], st[0][1], st[0][2] = v[:3]
         st[1].value = v[3]
     ss.setStartAndGoalStates(s, g)
-    planner = og.RRTstar(ss.getSpaceInformation())
+    si = ss.getSpaceInformation()
+    if objective == "potential":
+        obj = ob.MultiOptimizationObjective(si)
+        length = ob.PathLengthOptimizationObjective(si)
+        potential = InformationPotential(si, info_map, eps)
+        obj.addObjective(length, 1.0)
+        obj.addObjective(potential, POTENTIAL_WEIGHT)
+        ss.setOptimizationObjective(obj)
+    planner = og.RRTstar(si)
     planner.setRange(4.0)
     ss.setPlanner(planner)
     t0 = time.perf_counter()
@@ -125,9 +176,11 @@ def plan(info_map, eps, scene, start, goal, seconds, bounds):
     wall = time.perf_counter() - t0
     exact = bool(ss.haveExactSolutionPath())
     path = ss.getSolutionPath()
-    pts = [(path.getState(i)[0][0], path.getState(i)[0][1]) for i in range(path.getStateCount())]
+    states = [path.getState(i) for i in range(path.getStateCount())]
+    full = [(s_[0][0], s_[0][1], s_[0][2], s_[1].value) for s_ in states]
     return dict(status=str(status), exact=exact, wall=wall, checks=checks[0],
-                check_us=1e6 * checks[1] / max(checks[0], 1), length=path.length(), path=pts)
+                check_us=1e6 * checks[1] / max(checks[0], 1), length=path.length(),
+                path=[(x, y) for x, y, _, _ in full], states=full)
 
 
 def localizable(info_map, eps, scene, x, y, z):
@@ -150,7 +203,8 @@ def svg(scene, results, path):
             continue  # floor, ceiling
         out.append(f'<rect x="{(b0[0] - lo[0]) * k:.1f}" y="{(hi[1] - b1[1]) * k:.1f}" width="{(b1[0] - b0[0]) * k:.1f}" '
                    f'height="{(b1[1] - b0[1]) * k:.1f}" fill="#bbb"/>')
-    for j, (name, color) in enumerate((("field", "#1a9850"), ("point cloud", "#d73027"))):
+    colors = (("field", "#1a9850"), ("point cloud", "#d73027"), ("field (potential)", "#4575b4"))
+    for j, (name, color) in enumerate(colors):
         pts = " ".join(f"{(x - lo[0]) * k:.1f},{(hi[1] - y) * k:.1f}" for x, y in results[name]["path"])
         out.append(f'<polyline points="{pts}" fill="none" stroke="{color}" stroke-width="2"/>')
         out.append(f'<text x="{w * k + 10:.0f}" y="{20 + 18 * j}" fill="{color}" font-size="14">{name}</text>')
@@ -193,11 +247,15 @@ def main():
         raise SystemExit("no localizable start or goal: try another --seed or more --landmarks")
     bounds = [(box[0][0], box[1][0]), (box[0][1], box[1][1]), Z_BAND]
     results = {}
-    for name, m in (("field", field), ("point cloud", cloud)):
-        r = plan(m, eps, scene, start, goal, a.seconds, bounds)
+    runs = (("field", field, "threshold"), ("point cloud", cloud, "threshold"),
+            ("field (potential)", field, "potential"))
+    for name, m, objective in runs:
+        r = plan(m, eps, scene, start, goal, a.seconds, bounds, objective)
         results[name] = r
-        print(f"{name:>11}: {r['status']:<16} exact={r['exact']!s:<5} {r['checks']:>7} validity checks in "
-              f"{r['wall']:.1f} s, {r['check_us']:.1f} us per check, path {r['length']:.1f} m")
+        share = admitted_share(field, eps, r["states"])
+        print(f"{name:>17}: {r['status']:<16} exact={r['exact']!s:<5} {r['checks']:>7} validity checks in "
+              f"{r['wall']:.1f} s, {r['check_us']:.1f} us per check, path {r['length']:.1f} m, "
+              f"{100 * share:.0f} % of its states reach eps")
     ratio = results["point cloud"]["check_us"] / results["field"]["check_us"]
     print(f"per validity check the point cloud costs {ratio:.1f}x the field")
     svg(scene, results, a.out)

@@ -1,5 +1,6 @@
 """The worked examples run as a user would run them (a user-level test that the package works in
-a real planner): OMPL's RRT* with the field as its state validity check, and the timing script."""
+a real planner): OMPL's RRT* with the field as its state validity check and with the information
+potential as its objective, and the timing script."""
 
 import subprocess
 import sys
@@ -23,7 +24,10 @@ def test_ompl_rrtstar_plans_with_the_field_and_the_point_cloud(tmp_path):
     lines = {l.split(":")[0].strip(): l for l in r.stdout.splitlines() if ":" in l}
     assert "exact=True" in lines["field"], r.stdout
     assert "validity checks" in lines["point cloud"], r.stdout
-    assert out.read_text().count("<polyline") == 2
+    # Sec. V-B's other use: the information potential as the objective, geometry as validity.
+    assert "exact=True" in lines["field (potential)"], r.stdout
+    assert all("of its states reach eps" in lines[k] for k in ("field", "field (potential)"))
+    assert out.read_text().count("<polyline") == 3
 
 
 def test_timing_script_prints_the_table():
