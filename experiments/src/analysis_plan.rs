@@ -87,6 +87,25 @@ pub struct RunKinds {
     pub inert: String,
 }
 
+impl RunKinds {
+    /// Whether a run is identical to No Info's plan of the same problem: as many states, and each
+    /// state's position and yaw within `identical_tolerance` (yaw compared on the circle). States
+    /// are `[x, y, z, yaw]`; a run without states (no path) is not identical to anything.
+    pub fn identical(&self, run: &[[f64; 4]], no_info: &[[f64; 4]]) -> bool {
+        let tol = self.identical_tolerance;
+        let yaw = |a: f64, b: f64| {
+            let d = (a - b).rem_euclid(std::f64::consts::TAU);
+            d.min(std::f64::consts::TAU - d)
+        };
+        !run.is_empty()
+            && run.len() == no_info.len()
+            && run
+                .iter()
+                .zip(no_info)
+                .all(|(a, b)| (0..3).all(|k| (a[k] - b[k]).abs() <= tol) && yaw(a[3], b[3]) <= tol)
+    }
+}
+
 /// The bootstrap.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -326,6 +345,25 @@ pub fn holm(p: &[f64], alpha: f64) -> Vec<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn identical_means_every_state_position_and_yaw_within_the_tolerance() {
+        let kinds = AnalysisPlan::shipped().unwrap().runs;
+        let a = [[1.0, 2.0, 3.0, 3.14159], [4.0, 5.0, 6.0, -0.5]];
+        assert!(kinds.identical(&a, &a));
+        // Yaw on the circle: pi and -pi are the same heading.
+        let pi = [[0.0, 0.0, 0.0, std::f64::consts::PI]];
+        assert!(kinds.identical(&pi, &[[0.0, 0.0, 0.0, -std::f64::consts::PI]]));
+        // The same x-y path with another yaw (what the old figure check called equal) is not.
+        let mut yawed = a;
+        yawed[1][3] += 0.1;
+        assert!(!kinds.identical(&yawed, &a));
+        let mut lifted = a;
+        lifted[0][2] += 1e-6;
+        assert!(!kinds.identical(&lifted, &a));
+        assert!(!kinds.identical(&a[..1], &a));
+        assert!(!kinds.identical(&[], &[]));
+    }
 
     #[test]
     fn the_shipped_plan_reads_and_has_eleven_comparisons_per_condition() {

@@ -101,6 +101,16 @@ impl Layout {
         }
     }
 
+    /// A layout that reads the results under `results` (figures, state and cache beside it): for
+    /// readers handed a results folder, such as the results page.
+    pub fn reading(results: &Path) -> Self {
+        let root = results.parent().unwrap_or(Path::new("."));
+        Self {
+            results: results.to_path_buf(),
+            ..Self::under(root)
+        }
+    }
+
     /// The root of quick (CI) runs: `out/quick/`.
     pub fn quick() -> Self {
         Self::under(&PathBuf::from("out").join("quick"))

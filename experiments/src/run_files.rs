@@ -20,6 +20,21 @@ pub fn read_xy(dir: &Path, stem: &str) -> Vec<[f64; 2]> {
     }
 }
 
+/// The states `[x, y, z, yaw]` of `dir/stem.csv` (empty when the run wrote none).
+pub fn read_states(dir: &Path, stem: &str) -> Vec<[f64; 4]> {
+    let Ok(t) = Table::read_csv(&dir.join(format!("{stem}.csv"))) else {
+        return Vec::new();
+    };
+    let cols: Vec<Vec<f64>> = ["x", "y", "z", "yaw"]
+        .iter()
+        .map(|c| t.f64_column(c).unwrap_or_default())
+        .collect();
+    let n = cols.iter().map(Vec::len).min().unwrap_or(0);
+    (0..n)
+        .map(|i| [cols[0][i], cols[1][i], cols[2][i], cols[3][i]])
+        .collect()
+}
+
 /// The column `name` of `dir/stem.csv` (empty when missing).
 pub fn read_col(dir: &Path, stem: &str, name: &str) -> Vec<f64> {
     Table::read_csv(&dir.join(format!("{stem}.csv")))

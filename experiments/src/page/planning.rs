@@ -356,6 +356,7 @@ fn claims(dir: &Path, cond: &str, s: &mut String) {
     no_path_claim(dir, cond, s);
     speed_claims(dir, cond, s);
     inert_runs(dir, cond, s);
+    identical_runs(dir, cond, s);
 }
 
 /// The analysis plan's claims and task-level table (`planning_analysis`'s section, made from
@@ -511,7 +512,10 @@ fn inert_runs(dir: &Path, cond: &str, s: &mut String) {
     let p = dir.join("planning");
     for (planner, what) in [
         ("rrt", "the threshold never refused a state"),
-        ("trajopt", "the information cost was zero before and after"),
+        (
+            "trajopt",
+            "the information cost was zero before and after; the plan asks for zero at every evaluation, which these runs did not record",
+        ),
     ] {
         let Ok(t) = Table::read_csv(&p.join(planner).join("summary.csv")) else {
             continue;
@@ -529,9 +533,68 @@ fn inert_runs(dir: &Path, cond: &str, s: &mut String) {
             parts.push(format!("{map} {n}/{}", sel.len()));
         }
         if !parts.is_empty() {
+            let _ = writeln!(s, "Inert {planner} runs ({what}): {}.\n", parts.join(", "));
+        }
+    }
+}
+
+/// The runs whose states are No Info's plan of the same problem (the analysis plan's
+/// definition: [`crate::analysis_plan::RunKinds::identical`]), per planner and map, from the run
+/// folders' paths. Unlike inert runs these are the geometry-only plan whatever the threshold did.
+fn identical_runs(dir: &Path, cond: &str, s: &mut String) {
+    let Ok(plan) = crate::analysis_plan::AnalysisPlan::shipped() else {
+        return;
+    };
+    let layout = crate::layout::Layout::reading(dir);
+    for (planner, stem) in [("rrt", "body_path"), ("trajopt", "body")] {
+        let Ok(t) = Table::read_csv(&layout.planning(planner).join("summary.csv")) else {
+            continue;
+        };
+        let (c, conf, lm, m) = (
+            strs(&t, "condition"),
+            strs(&t, "config"),
+            strs(&t, "landmarks"),
+            strs(&t, "map"),
+        );
+        let seeds = strs(&t, "seed");
+        let states = |i: usize, map: MapVariant| {
+            let key = crate::layout::RunKey {
+                experiment: planner.into(),
+                condition: cond.into(),
+                config: conf[i].clone(),
+                landmarks: lm[i].clone(),
+                map,
+                seed: seeds.get(i).and_then(|v| v.parse().ok()),
+            };
+            crate::run_files::read_states(&layout.run_dir(&key), stem)
+        };
+        let mut parts = Vec::new();
+        for label in MapVariant::PAPER.iter().filter(|m| is_info(m)) {
+            let Ok(map) = MapVariant::parse(label) else {
+                continue;
+            };
+            let rows: Vec<usize> = (0..c.len().min(m.len()).min(conf.len()).min(lm.len()))
+                .filter(|&i| c[i] == cond && m[i] == *label)
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let n = rows
+                .iter()
+                .filter(|&&i| {
+                    plan.runs
+                        .identical(&states(i, map), &states(i, MapVariant::NoInfo))
+                })
+                .count();
+            parts.push(format!("{label} {n}/{}", rows.len()));
+        }
+        if !parts.is_empty() {
             let _ = writeln!(
                 s,
-                "Inert {planner} runs ({what}; such a run is the geometry-only plan): {}.\n",
+                "Identical {planner} runs (every state's position and yaw within {:e} of No \
+                 Info's plan of the same problem: the geometry-only plan, whatever the threshold \
+                 did): {}.\n",
+                plan.runs.identical_tolerance,
                 parts.join(", ")
             );
         }
@@ -569,5 +632,48 @@ mod tests {
         std::fs::write(rrt.join("summary.csv"), "condition\npaper-like\n").unwrap();
         assert!(section(&dir).is_ok());
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn identical_runs_compare_position_and_yaw_with_no_infos_plan_of_the_same_problem() {
+        let dir = crate::testdir::TestDir::new("page-identical");
+        let results = dir.path().join("results");
+        let layout = crate::layout::Layout::reading(&results);
+        std::fs::create_dir_all(layout.planning("rrt")).unwrap();
+        std::fs::write(
+            layout.planning("rrt").join("summary.csv"),
+            "condition,config,landmarks,map,seed\n\
+             paper-like,top,r2-a20,No Info,0\n\
+             paper-like,top,r2-a20,GP-det,0\n\
+             paper-like,top,r2-a20,GP-trace,0\n",
+        )
+        .unwrap();
+        let path = |map: MapVariant, yaw: f64| {
+            let key = crate::layout::RunKey {
+                experiment: "rrt".into(),
+                condition: "paper-like".into(),
+                config: "top".into(),
+                landmarks: "r2-a20".into(),
+                map,
+                seed: Some(0),
+            };
+            let d = layout.run_dir(&key);
+            std::fs::create_dir_all(&d).unwrap();
+            std::fs::write(
+                d.join("body_path.csv"),
+                format!("i,x,y,z,yaw\n0,1.0,2.0,2.0,0.5\n1,5.0,2.0,2.0,{yaw}\n"),
+            )
+            .unwrap();
+        };
+        path(MapVariant::NoInfo, 0.25);
+        path(MapVariant::parse("GP-det").unwrap(), 0.25);
+        // The same x-y path with another heading: not identical.
+        path(MapVariant::parse("GP-trace").unwrap(), 1.25);
+        let mut s = String::new();
+        identical_runs(&results, "paper-like", &mut s);
+        assert!(
+            s.contains("GP-det 1/1") && s.contains("GP-trace 0/1"),
+            "{s}"
+        );
     }
 }

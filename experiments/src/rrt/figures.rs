@@ -13,8 +13,15 @@ use super::run::start_goal;
 use crate::harness::{Ctx, HarnessError, Result};
 use crate::layout::{DEFAULT_CONDITION, RunKey};
 use crate::planning::MapVariant;
-use crate::run_files::{base_view, read_col, read_xy};
+use crate::run_files::{base_view, read_col, read_states, read_xy};
 use crate::worlds::WorldMaps;
+
+/// The analysis plan's definitions of identical and inert runs.
+fn run_kinds() -> Result<crate::analysis_plan::RunKinds> {
+    crate::analysis_plan::AnalysisPlan::shipped()
+        .map(|p| p.runs)
+        .map_err(HarnessError::Experiment)
+}
 
 fn fe(e: fif_report::ReportError) -> HarnessError {
     HarnessError::Experiment(e.to_string())
@@ -149,19 +156,21 @@ fn final_paths(
         z_band,
         true,
     );
+    let kinds = run_kinds()?;
+    let mut seen: Vec<(String, Vec<[f64; 4]>)> = Vec::new();
     for v in variants {
-        let p = read_xy(&ctx.layout.run_dir(&key(v)), "body_path");
-        // A variant without a path stays in the legend (the paper's X); one whose path equals
-        // an earlier variant's is named so (it is drawn under the later one).
-        let label = match view.paths.iter().find(|(_, q)| !p.is_empty() && *q == p) {
+        let dir = ctx.layout.run_dir(&key(v));
+        let p = read_xy(&dir, "body_path");
+        let states = read_states(&dir, "body_path");
+        // A variant without a path stays in the legend (the paper's X); one identical to an
+        // earlier variant's (the plan's definition: position and yaw) is named so (it is drawn
+        // under the later one).
+        let label = match seen.iter().find(|(_, q)| kinds.identical(&states, q)) {
             _ if p.is_empty() => format!("{}: X, no path", v.label()),
-            Some((other, _)) => format!(
-                "{} (= {})",
-                v.label(),
-                other.split(" (=").next().unwrap_or(other)
-            ),
+            Some((other, _)) => format!("{} (= {other})", v.label()),
             None => v.label(),
         };
+        seen.push((v.label(), states));
         view.paths.push((label, p));
     }
     view.markers = start_goal_markers(ctx, &k0)?;
@@ -230,6 +239,7 @@ fn paths_over_landmarks(
     key: &dyn Fn(&str, &MapVariant) -> RunKey,
 ) -> Result<()> {
     let settings = ctx.config.settings(cond)?;
+    let kinds = run_kinds()?;
     let mut view = base_view(
         &format!("RRT* paths over the {} landmarks ({cond})", wm.world.name),
         &wm.world,
@@ -248,7 +258,9 @@ fn paths_over_landmarks(
             &format!("{} goal", sg.name),
             [g0.position.x, g0.position.y],
         );
-        // No Info first, GP-det over it; a GP-det path equal to No Info's is named so.
+        // No Info first, GP-det over it; a GP-det run identical to No Info's (the plan's
+        // definition: position and yaw) is named so.
+        let mut no_info: Vec<[f64; 4]> = Vec::new();
         for label in ["No Info", "GP-det"] {
             let Some(v) = variants.iter().find(|v| v.label() == label) else {
                 continue;
@@ -264,11 +276,12 @@ fn paths_over_landmarks(
                     to: [q[0] + 1.5 * y.cos(), q[1] + 1.5 * y.sin()],
                 });
             }
+            let states = read_states(&dir, "body_path");
+            if label == "No Info" {
+                no_info = states.clone();
+            }
             if !p.is_empty() {
-                let same = view
-                    .paths
-                    .last()
-                    .is_some_and(|(n, q)| *q == p && n.ends_with(&format!("({})", sg.name)));
+                let same = label != "No Info" && kinds.identical(&states, &no_info);
                 let name = match same {
                     true => format!("{label} ({}, = No Info)", sg.name),
                     false => format!("{label} ({})", sg.name),
