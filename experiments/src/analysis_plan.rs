@@ -349,7 +349,7 @@ mod tests {
     #[test]
     fn identical_means_every_state_position_and_yaw_within_the_tolerance() {
         let kinds = AnalysisPlan::shipped().unwrap().runs;
-        let a = [[1.0, 2.0, 3.0, 3.14159], [4.0, 5.0, 6.0, -0.5]];
+        let a = [[1.0, 2.0, 3.0, 3.0], [4.0, 5.0, 6.0, -0.5]];
         assert!(kinds.identical(&a, &a));
         // Yaw on the circle: pi and -pi are the same heading.
         let pi = [[0.0, 0.0, 0.0, std::f64::consts::PI]];
