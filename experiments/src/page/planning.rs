@@ -11,12 +11,9 @@ use std::path::Path;
 use fif_report::Table;
 
 use super::run_line;
-use crate::interval::{RunCount, rate};
+use crate::interval::{Interval, RunCount};
 use crate::paper::{RRT_FAIL_RATE, warehouse_landmarks};
 use crate::planning::MapVariant;
-
-const RESAMPLES: usize = 4000;
-const SEED: u64 = 16;
 
 fn strs(t: &Table, name: &str) -> Vec<String> {
     t.str_column(name).unwrap_or_default()
@@ -259,6 +256,38 @@ fn no_path(dir: &Path, cond: &str, lm: &str, config: &str, map: &str) -> (usize,
     (none, sel.len())
 }
 
+/// The cells' failure rates with their intervals as plan_eval computed them once
+/// (`planning/failure_rates.csv`), keyed by planner, condition, landmark set, setting and map:
+/// the page shows these, never an interval of its own.
+fn cell_intervals(dir: &Path) -> std::collections::BTreeMap<[String; 5], Interval> {
+    let Ok(t) = Table::read_csv(&dir.join("planning").join("failure_rates.csv")) else {
+        return Default::default();
+    };
+    let cols = ["planner", "condition", "landmarks", "config", "map"].map(|c| strs(&t, c));
+    let (v, lo, hi) = (
+        nums(&t, "failure_rate_pct"),
+        nums(&t, "ci_lo"),
+        nums(&t, "ci_hi"),
+    );
+    let n = cols
+        .iter()
+        .map(Vec::len)
+        .chain([v.len(), lo.len(), hi.len()])
+        .min()
+        .unwrap_or(0);
+    (0..n)
+        .map(|i| {
+            let key = [0, 1, 2, 3, 4].map(|c| cols[c][i].clone());
+            let iv = Interval {
+                value: v[i],
+                lo: lo[i],
+                hi: hi[i],
+            };
+            (key, iv)
+        })
+        .collect()
+}
+
 fn rrt_table(dir: &Path, cond: &str, runs: &[Run], s: &mut String) {
     let rrt: Vec<&Run> = runs.iter().filter(|r| r.planner == "rrt").collect();
     if rrt.is_empty() {
@@ -284,17 +313,18 @@ fn rrt_table(dir: &Path, cond: &str, runs: &[Run], s: &mut String) {
             cells.push(k);
         }
     }
-    for (i, (lm, cfg)) in cells.iter().enumerate() {
+    let intervals = cell_intervals(dir);
+    for (lm, cfg) in &cells {
         let _ = write!(s, "| {lm} | {cfg} |");
-        for (j, m) in maps.iter().enumerate() {
-            let c: Vec<RunCount> = rrt
+        for m in &maps {
+            let ran = rrt
                 .iter()
-                .filter(|r| &r.landmarks == lm && &r.config == cfg && r.map == *m)
-                .map(|r| r.count)
-                .collect();
-            let shown = match c.is_empty() {
-                true => "-".to_string(),
-                false => rate(&c, RESAMPLES, SEED + (i * 16 + j) as u64).show(0),
+                .any(|r| &r.landmarks == lm && &r.config == cfg && r.map == *m);
+            let key = ["rrt", cond, lm.as_str(), cfg.as_str(), m].map(String::from);
+            let shown = match (ran, intervals.get(&key)) {
+                (false, _) => "-".to_string(),
+                (true, Some(iv)) => iv.show(0),
+                (true, None) => "(not in failure_rates.csv)".to_string(),
             };
             let (x, n) = no_path(dir, cond, lm, cfg, m);
             let xs = if x > 0 {
