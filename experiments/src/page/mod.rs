@@ -2,6 +2,7 @@
 //! the order of [`SECTIONS`]; each section puts our numbers beside the paper's and applies a
 //! stated rule to say whether a claim is reproduced. Missing experiments are listed as not run.
 
+mod budget;
 mod gp;
 pub mod highlights;
 mod ompl;
@@ -18,7 +19,8 @@ use crate::harness::provenance::RunRecord;
 pub type Section = fn(&Path) -> Result<String, String>;
 
 /// The page's sections, in order: the simulation highlights, one per experiment module (its
-/// `claims`), the GP fit, the planning experiments and the OMPL cross-check of our RRT*.
+/// `claims`), the GP fit, the planning experiments, the RRT* budget study and the OMPL
+/// cross-check of our RRT*.
 pub const SECTIONS: &[Section] = &[
     highlights::section,
     crate::accuracy::claims::section,
@@ -31,6 +33,7 @@ pub const SECTIONS: &[Section] = &[
     crate::visibility_models::claims::section,
     crate::incremental::claims::section,
     planning::section,
+    budget::section,
     ompl::section,
 ];
 
