@@ -115,10 +115,10 @@ pub fn section(dir: &Path) -> Result<String, String> {
          The main runs plan for 15 s where the paper plans for 500 s. The *bottom* setting, where \
          every run without a path is, planned again at each budget below (the same landmark sets, \
          seeds and planner; each budget's runs on this machine one after the other, two at a \
-         time). Per landmark set and map: runs that found a path, their mean path cost, the mean \
+         time). Per landmark set and map: runs that found a path, their mean path cost (RRT*'s cost: length plus the weighted yaw change), the mean \
          time to the first solution and the mean tree size. The localization of these paths is \
          not run, so the failure-rate claims are not recomputed per budget.\n\n\
-         | budget | landmarks | map | found | cost (m) | first solution (s) | vertices |\n\
+         | budget | landmarks | map | found | path cost | first solution (s) | vertices |\n\
          |---|---|---|---|---|---|---|\n",
     );
     let mut verdicts = Vec::new();
