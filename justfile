@@ -110,6 +110,12 @@ plan-eval *ARGS: setup
 planning-analysis *ARGS:
     cargo run --release -p fif-experiments --bin planning_analysis -- {{ARGS}}
 
+# Does the information predict localization? (issue 28): every localized view and a free-space
+# sample (rendered and registered) with each map's metric and two landmark counts; ROC AUCs, the
+# threshold's confusion and the claims of experiments/config/predictive.toml.
+predictive *ARGS: setup
+    cargo run --release -p fif-experiments --bin predictive -- --config experiments/config/predictive.toml --workers 2 {{ARGS}}
+
 # Issue 16's calibration, run before any information-aware planner: RRT* with No Info only in the
 # paper-like warehouse (5 seeds x 3 settings x 2 landmark sets), localized; the frozen rule: No Info
 # fails at least 40 % of its views in at least two of the three settings. Writes results/calibration/.

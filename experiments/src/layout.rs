@@ -28,6 +28,36 @@ pub const CASES: &str = "cases";
 /// folder: the markers' contents, committed, so that any number traces back to its case.
 pub const CASE_ROWS: &str = "case_rows";
 
+/// A table one experiment writes and others read, declared once beside its row type `R`:
+/// `<results of experiment>/<stem>.{csv,parquet}`. The writer
+/// ([`crate::harness::TableOut::artifact`]) and the reader ([`crate::harness::table::read`])
+/// both go through it, so the path and the columns cannot drift apart.
+#[derive(Debug)]
+pub struct Artifact<R> {
+    /// The experiment that writes it.
+    pub experiment: &'static str,
+    /// Its file stem.
+    pub stem: &'static str,
+    row: std::marker::PhantomData<fn() -> R>,
+}
+
+impl<R> Artifact<R> {
+    /// The table `stem` of `experiment`.
+    pub const fn new(experiment: &'static str, stem: &'static str) -> Self {
+        Self {
+            experiment,
+            stem,
+            row: std::marker::PhantomData,
+        }
+    }
+}
+
+/// The camera poses an RRT* run wrote (its path's vertices and states between them), in its run
+/// folder: the views plan_eval localizes.
+pub const RRT_POSES: &str = "path_poses.csv";
+/// The camera poses a trajectory run wrote (every `output_dt`), in its run folder.
+pub const TRAJ_POSES: &str = "traj_poses.csv";
+
 /// The output root's folders.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Layout {
@@ -135,6 +165,11 @@ impl Layout {
         }
     }
 
+    /// The path of `a` without extension (the table is written as `.csv` and `.parquet`).
+    pub fn artifact<R>(&self, a: &Artifact<R>) -> PathBuf {
+        self.results(a.experiment).join(a.stem)
+    }
+
     /// The figures folder.
     pub fn figures(&self) -> &Path {
         &self.figures
@@ -205,6 +240,16 @@ impl Layout {
             p.push(format!("seed-{s}"));
         }
         p
+    }
+
+    /// The camera poses file of a planning run ([`RRT_POSES`] of `rrt`, [`TRAJ_POSES`] else).
+    pub fn run_poses(&self, key: &RunKey) -> PathBuf {
+        let file = if key.experiment == "rrt" {
+            RRT_POSES
+        } else {
+            TRAJ_POSES
+        };
+        self.run_dir(key).join(file)
     }
 
     /// The key of a run folder made by [`Layout::run_dir`].

@@ -32,6 +32,8 @@ pub mod plan_eval;
 pub mod planning;
 pub mod planning_analysis;
 pub mod precision;
+#[cfg(feature = "colmap")]
+pub mod predictive;
 #[cfg(test)]
 mod readme_quote;
 pub mod rrt;

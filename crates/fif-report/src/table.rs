@@ -158,6 +158,75 @@ impl Table {
             .collect())
     }
 
+    /// Every column with its values in their stored type (the inverse of [`Table::new`]):
+    /// floats as [`Values::F64`] (a null as NaN), unsigned and signed integers, booleans and text
+    /// as theirs. A null in a column of another type, or a type outside these, is an error naming
+    /// the column.
+    pub fn columns(&self) -> Result<Vec<(String, Values)>> {
+        self.df
+            .columns()
+            .iter()
+            .map(|c| {
+                let name = c.name().to_string();
+                let err = |why: String| ReportError::Table {
+                    path: format!("column {name}"),
+                    why,
+                };
+                let s = c.as_materialized_series();
+                let nulls = || err(format!("{} null values", s.null_count()));
+                let values = match s.dtype() {
+                    DataType::Float64 | DataType::Float32 => {
+                        let f = s.cast(&DataType::Float64).map_err(|e| err(e.to_string()))?;
+                        Values::F64(
+                            f.f64()
+                                .map_err(|e| err(e.to_string()))?
+                                .iter()
+                                .map(|v| v.unwrap_or(f64::NAN))
+                                .collect(),
+                        )
+                    }
+                    _ if s.null_count() > 0 => return Err(nulls()),
+                    DataType::UInt64 | DataType::UInt32 | DataType::UInt16 | DataType::UInt8 => {
+                        let u = s.cast(&DataType::UInt64).map_err(|e| err(e.to_string()))?;
+                        Values::U64(
+                            u.u64()
+                                .map_err(|e| err(e.to_string()))?
+                                .iter()
+                                .map(|v| v.unwrap_or(0))
+                                .collect(),
+                        )
+                    }
+                    DataType::Int64 | DataType::Int32 | DataType::Int16 | DataType::Int8 => {
+                        let i = s.cast(&DataType::Int64).map_err(|e| err(e.to_string()))?;
+                        Values::I64(
+                            i.i64()
+                                .map_err(|e| err(e.to_string()))?
+                                .iter()
+                                .map(|v| v.unwrap_or(0))
+                                .collect(),
+                        )
+                    }
+                    DataType::Boolean => Values::Bool(
+                        s.bool()
+                            .map_err(|e| err(e.to_string()))?
+                            .iter()
+                            .map(|v| v.unwrap_or(false))
+                            .collect(),
+                    ),
+                    DataType::String => Values::Str(
+                        s.str()
+                            .map_err(|e| err(e.to_string()))?
+                            .iter()
+                            .map(|v| v.unwrap_or("").to_string())
+                            .collect(),
+                    ),
+                    other => return Err(err(format!("type {other} is not a table type"))),
+                };
+                Ok((name, values))
+            })
+            .collect()
+    }
+
     /// GitHub Markdown, numbers with `digits` significant decimals.
     pub fn to_markdown(&self, digits: usize) -> String {
         let cols = self.df.columns();

@@ -143,6 +143,11 @@ impl TableOut {
         })
     }
 
+    /// The table of `rows` as the artifact `a` (the experiment writing it must be `a`'s).
+    pub fn artifact<R: Serialize>(a: &crate::layout::Artifact<R>, rows: &[R]) -> Result<Self> {
+        Self::of(a.stem, rows)
+    }
+
     /// Also write it as `<file>.md` with `digits` decimals.
     pub fn with_markdown(mut self, file: &'static str, digits: usize) -> Self {
         self.markdown = Some((file, digits));

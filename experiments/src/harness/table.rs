@@ -1,12 +1,97 @@
 //! Tables built from rows by serde: the columns are the row type's field names in declaration
-//! order, the column types its field types. No experiment writes a column list by hand.
+//! order, the column types its field types. No experiment writes a column list by hand, and none
+//! reads one back by hand either: [`read`] turns an [`Artifact`]'s table back into its row type
+//! (the writer and the reader share the type, so a renamed field is a compile error on both
+//! sides, or a load error naming the file and the field, never an empty column).
 
 use fif_report::Table;
 use fif_report::table::Values;
-use serde::Serialize;
+use serde::de::{self, DeserializeOwned, IntoDeserializer, Visitor};
+use serde::{Deserializer, Serialize};
 
 use super::HarnessError;
 use super::cells::{Cell, cells};
+use crate::layout::{Artifact, Layout};
+
+/// The rows of the artifact `a` under `layout` (its Parquet file: the stored column types), as
+/// the row type that wrote them. A missing file, a missing field or a value of another type is
+/// an error naming the file.
+pub fn read<R: DeserializeOwned>(layout: &Layout, a: &Artifact<R>) -> Result<Vec<R>, HarnessError> {
+    let path = layout.artifact(a).with_extension("parquet");
+    let bad = |why: String| HarnessError::Table(format!("{}: {why}", path.display()));
+    let t = Table::read_parquet(&path).map_err(|e| bad(e.to_string()))?;
+    rows(&t).map_err(|e| bad(e.to_string()))
+}
+
+/// The rows of `t` as `R` (the inverse of [`table`]): each row's cells by column name.
+pub fn rows<R: DeserializeOwned>(t: &Table) -> Result<Vec<R>, HarnessError> {
+    let columns = t
+        .columns()
+        .map_err(|e| HarnessError::Table(e.to_string()))?;
+    (0..t.height())
+        .map(|i| {
+            let record = columns.iter().map(|(name, v)| {
+                let cell = match v {
+                    Values::Str(x) => Cell::Str(x[i].clone()),
+                    Values::F64(x) => Cell::F64(x[i]),
+                    Values::U64(x) => Cell::U64(x[i]),
+                    Values::I64(x) => Cell::I64(x[i]),
+                    Values::Bool(x) => Cell::Bool(x[i]),
+                };
+                (name.as_str(), CellDe(cell))
+            });
+            R::deserialize(de::value::MapDeserializer::new(record))
+                .map_err(|e| HarnessError::Table(format!("row {}: {e}", i + 1)))
+        })
+        .collect()
+}
+
+impl de::Error for HarnessError {
+    fn custom<T: std::fmt::Display>(msg: T) -> Self {
+        HarnessError::Table(msg.to_string())
+    }
+}
+
+/// One cell as a serde value (unit enum variants from their text).
+struct CellDe(Cell);
+
+impl<'de> IntoDeserializer<'de, HarnessError> for CellDe {
+    type Deserializer = Self;
+    fn into_deserializer(self) -> Self {
+        self
+    }
+}
+
+impl<'de> Deserializer<'de> for CellDe {
+    type Error = HarnessError;
+    fn deserialize_any<V: Visitor<'de>>(self, v: V) -> Result<V::Value, HarnessError> {
+        match self.0 {
+            Cell::Str(s) => v.visit_string(s),
+            Cell::F64(x) => v.visit_f64(x),
+            Cell::U64(x) => v.visit_u64(x),
+            Cell::I64(x) => v.visit_i64(x),
+            Cell::Bool(x) => v.visit_bool(x),
+        }
+    }
+    fn deserialize_enum<V: Visitor<'de>>(
+        self,
+        name: &'static str,
+        variants: &'static [&'static str],
+        v: V,
+    ) -> Result<V::Value, HarnessError> {
+        match self.0 {
+            Cell::Str(s) => s.into_deserializer().deserialize_enum(name, variants, v),
+            other => Err(HarnessError::Table(format!(
+                "{other:?} is not a variant of {name}"
+            ))),
+        }
+    }
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
+        option unit unit_struct newtype_struct seq tuple tuple_struct map struct identifier
+        ignored_any
+    }
+}
 
 /// The table of `rows` (one record each). Every row must have the same fields with the same
 /// types; an empty slice is an error (it has no columns to name).
@@ -162,6 +247,72 @@ mod tests {
         }
         let clash = [Clash { case_id: 1 }];
         assert!(tagged_table(std::iter::once(("c", &clash[..]))).is_err());
+    }
+
+    #[derive(Debug, Serialize, serde::Deserialize, PartialEq, Clone, Copy)]
+    #[serde(rename_all = "kebab-case")]
+    enum Kind {
+        PaperLike,
+        Dense,
+    }
+
+    #[derive(Debug, Serialize, serde::Deserialize, PartialEq)]
+    struct Typed {
+        kind: Kind,
+        seed: u64,
+        value: f64,
+        ok: bool,
+        name: String,
+    }
+
+    #[test]
+    fn rows_read_back_are_the_rows_written_through_parquet() {
+        let rows = vec![
+            Typed {
+                kind: Kind::PaperLike,
+                seed: u64::MAX - 1,
+                value: f64::NAN,
+                ok: true,
+                name: "r2-a20".into(),
+            },
+            Typed {
+                kind: Kind::Dense,
+                seed: 3,
+                value: 0.1 + 0.2,
+                ok: false,
+                name: "".into(),
+            },
+        ];
+        let dir = crate::testdir::TestDir::new("typed-rows");
+        let layout = Layout::under(dir.path());
+        const A: Artifact<Typed> = Artifact::new("typed", "rows");
+        let mut t = table(&rows).unwrap();
+        t.write(&layout.results("typed"), "rows").unwrap();
+        let back = read(&layout, &A).unwrap();
+        assert_eq!(back[1], rows[1]);
+        assert_eq!(
+            back[0].seed,
+            u64::MAX - 1,
+            "a u64 seed is not read through f64"
+        );
+        assert!(back[0].value.is_nan() && back[0].kind == Kind::PaperLike);
+        // A field the table lacks is an error naming the file and the field.
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Renamed {
+            seed_no: u64,
+        }
+        const B: Artifact<Renamed> = Artifact::new("typed", "rows");
+        let e = read(&layout, &B).unwrap_err().to_string();
+        assert!(e.contains("rows.parquet") && e.contains("seed_no"), "{e}");
+        // A value of another type is an error too.
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct WrongType {
+            name: f64,
+        }
+        const C: Artifact<WrongType> = Artifact::new("typed", "rows");
+        assert!(read(&layout, &C).is_err());
     }
 
     #[test]

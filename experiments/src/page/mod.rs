@@ -7,6 +7,7 @@ mod gp;
 pub mod highlights;
 mod ompl;
 mod planning;
+pub mod predictive;
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -34,6 +35,7 @@ pub const SECTIONS: &[Section] = &[
     crate::incremental::claims::section,
     planning::section,
     budget::section,
+    predictive::section,
     ompl::section,
 ];
 

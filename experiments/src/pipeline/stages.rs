@@ -198,5 +198,26 @@ fn planning_stages(quick: bool) -> Vec<Stage> {
         always: false,
         harness: true,
     });
+    // Whether the information predicts registration: the localized views and a free-space
+    // sample (rendered and registered: two COLMAP processes), with every map's metric.
+    s.push(Stage {
+        name: "predictive",
+        binary: "predictive",
+        args: q([
+            config_arg("predictive"),
+            vec!["--workers".into(), "2".into()],
+        ]
+        .concat()),
+        inputs: vec![
+            layout.model_pointer("paper-like"),
+            layout.model_pointer("dense"),
+            layout
+                .artifact(&crate::plan_eval::VIEWS)
+                .with_extension("parquet"),
+            PathBuf::from("experiments/config/predictive.quick.toml"),
+        ],
+        always: false,
+        harness: true,
+    });
     s
 }

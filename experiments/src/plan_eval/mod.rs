@@ -29,6 +29,9 @@ use crate::planning::MapVariant;
 /// The localization stage.
 pub struct PlanEval;
 
+/// One row per localized view (`results/planning/views.*`).
+pub const VIEWS: crate::layout::Artifact<Row> = crate::layout::Artifact::new("plan_eval", "views");
+
 fn err(e: impl std::fmt::Display) -> HarnessError {
     HarnessError::Experiment(e.to_string())
 }
@@ -78,12 +81,7 @@ fn planner_cases(config: &Config, layout: &Layout, planner: &str) -> Result<Vec<
                 None => None,
             },
         };
-        let file = if planner == "rrt" {
-            "path_poses.csv"
-        } else {
-            "traj_poses.csv"
-        };
-        let poses = layout.run_dir(&key).join(file);
+        let poses = layout.run_poses(&key);
         let bytes = std::fs::read(&poses).map_err(|e| err(format!("{}: {e}", poses.display())))?;
         // A planner that found no path writes a header only: no views to localize.
         if bytes.iter().filter(|&&b| b == b'\n').count() <= 1 {
@@ -156,7 +154,7 @@ impl Experiment for PlanEval {
 
     fn tables(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
         Ok(vec![
-            TableOut::of("views", rows)?,
+            TableOut::artifact(&VIEWS, rows)?,
             TableOut::of("localization", &tables::per_run(rows))?,
             TableOut::of("failure_rates", &tables::failure_rates(rows, ctx.config))?
                 .with_markdown("failure_rates", 1),

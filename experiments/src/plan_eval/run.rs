@@ -6,8 +6,10 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock};
 
-use fif_colmap::{Bridge, LandmarkFilter, RegistrationOptions, SfmModel, localize_views};
-use fif_core::PinholeCamera;
+use fif_colmap::{
+    Bridge, LandmarkFilter, Registration, RegistrationOptions, SfmModel, localize_views,
+};
+use fif_core::{PinholeCamera, Pose};
 use fif_scene::Scene;
 use serde::{Deserialize, Serialize};
 
@@ -142,14 +144,22 @@ impl Drop for Scratch {
 /// The registration options of a run: the config's, restricted to the SfM model of the run's
 /// landmark set when the config says so.
 pub fn registration_for(config: &Config, key: &RunKey) -> Result<RegistrationOptions> {
+    registration_for_set(config, &key.landmarks, &format!("run {}", key.id()))
+}
+
+/// The registration options for views of the landmark set `landmarks` (`what` names them in an
+/// error).
+pub fn registration_for_set(
+    config: &Config,
+    landmarks: &str,
+    what: &str,
+) -> Result<RegistrationOptions> {
     let mut o = config.registration.clone();
     if config.register_against_landmark_set {
-        let f = LandmarkFilter::parse(&key.landmarks).ok_or_else(|| {
+        let f = LandmarkFilter::parse(landmarks).ok_or_else(|| {
             err(format!(
-                "landmark set '{}' of run {} is not a filter name r<px>-a<deg> \
-                 (register_against_landmark_set needs one)",
-                key.landmarks,
-                key.id()
+                "landmark set '{landmarks}' of {what} is not a filter name r<px>-a<deg> \
+                 (register_against_landmark_set needs one)"
             ))
         })?;
         o.landmark_filter = Some(f);
@@ -157,34 +167,47 @@ pub fn registration_for(config: &Config, key: &RunKey) -> Result<RegistrationOpt
     Ok(o)
 }
 
-/// Localizes the views of `case`.
-pub fn run(case: &Case, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
-    let world = setup.world(config, &case.key.condition)?;
+/// Renders `poses` in the warehouse of `condition` and registers them against its model, with
+/// `opts` (`what` names the views in an error).
+pub fn register(
+    setup: &Setup,
+    config: &Config,
+    condition: &str,
+    poses: &[Pose],
+    opts: &RegistrationOptions,
+    what: &str,
+) -> Result<Vec<Registration>> {
+    let world = setup.world(config, condition)?;
     let (scene, model) = (&world.0, &world.1);
-    let poses: Vec<_> = fif_sim::read_poses(&case.poses)
-        .map_err(err)?
-        .into_iter()
-        .step_by(case.stride.max(1))
-        .collect();
     let scratch =
         Scratch(std::env::temp_dir().join(format!("fif-plan-eval-{}", std::process::id())));
     let bridge = setup
         .bridge
         .lock()
         .map_err(|_| err("the COLMAP bridge is poisoned"))?;
-    let opts = registration_for(config, &case.key)?;
-    let regs = localize_views(
+    localize_views(
         &bridge,
         model,
         scene,
-        &poses,
+        poses,
         &PinholeCamera::default(),
-        &opts,
+        opts,
         &scratch.0,
         &|_, _| {},
     )
-    .map_err(|e| err(format!("{}: {e}", case.poses.display())))?;
-    drop(scratch);
+    .map_err(|e| err(format!("{what}: {e}")))
+}
+
+/// Localizes the views of `case`.
+pub fn run(case: &Case, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
+    let poses: Vec<_> = fif_sim::read_poses(&case.poses)
+        .map_err(err)?
+        .into_iter()
+        .step_by(case.stride.max(1))
+        .collect();
+    let opts = registration_for(config, &case.key)?;
+    let what = case.poses.display().to_string();
+    let regs = register(setup, config, &case.key.condition, &poses, &opts, &what)?;
     let k = &case.key;
     let o = &opts;
     Ok(regs

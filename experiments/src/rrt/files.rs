@@ -46,7 +46,8 @@ pub fn write(
         .iter()
         .map(|s| validity.mount().camera_pose_level(&s.position, s.yaw))
         .collect();
-    fif_sim::files::write_poses(&dir.join("path_poses.csv"), &poses).map_err(|e| e.to_string())?;
+    fif_sim::files::write_poses(&dir.join(crate::layout::RRT_POSES), &poses)
+        .map_err(|e| e.to_string())?;
     let col = |f: &dyn Fn(&State) -> f64| Values::F64(path.iter().map(f).collect());
     Table::new(vec![
         ("i", Values::U64((0..path.len() as u64).collect())),

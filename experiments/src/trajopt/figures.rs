@@ -259,7 +259,7 @@ fn viz_paper(
     let inside =
         |l: &fif_core::Point3| l.x >= xr[0] && l.x <= xr[1] && l.y >= yr[0] && l.y <= yr[1];
     for dir in [none, gp] {
-        let Ok(poses) = fif_sim::read_poses(&dir.join("traj_poses.csv")) else {
+        let Ok(poses) = fif_sim::read_poses(&dir.join(crate::layout::TRAJ_POSES)) else {
             continue;
         };
         // A pose every 2 s; of the landmarks it could match inside the plot, at most

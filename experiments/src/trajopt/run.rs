@@ -169,7 +169,7 @@ fn write_files(
     let g = config.optimizer.gravity;
     let samples = r.trajectory.samples(config.output_dt, &m, g).map_err(err)?;
     let poses: Vec<fif_core::Pose> = samples.iter().map(|s| s.camera).collect();
-    fif_sim::files::write_poses(&dir.join("traj_poses.csv"), &poses).map_err(err)?;
+    fif_sim::files::write_poses(&dir.join(crate::layout::TRAJ_POSES), &poses).map_err(err)?;
     let above = write_body(dir, "body", &samples, map, wm)?;
     let initial = r.initial.samples(config.output_dt, &m, g).map_err(err)?;
     write_body(dir, "initial_body", &initial, map, wm)?;

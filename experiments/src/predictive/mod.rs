@@ -1,0 +1,128 @@
+//! Does the information predict localization? (issue 28; ours, beyond the paper.) The paper's
+//! premise (Sec. V-B) is that a camera pose with more Fisher information is more likely to be
+//! localized; Table `tb:rrt_fail_rate` tests it only through planners. Here every localized
+//! view of both planners (plan_eval's `views`) and an even sample of free space per condition
+//! (rendered and registered the same way) get, at the view's camera pose, each map's metric on
+//! the planners' scale and two landmark counts; the ROC AUC of each for registration success,
+//! the threshold's confusion with the outcome, and three claims decided by the rules in
+//! `experiments/config/predictive.toml` (written before the run).
+//!
+//! Cases: per condition and landmark set, the planned views (one case) and the free sample in
+//! slices of `free.per_case` poses. Rows: one per view ([`Row`], committed in
+//! `case_rows.parquet`); tables `summary` (AUC per set and their mean), `claims`, `confusion`;
+//! the page's text `section.md`; figures `predictive_{roc,inliers}_<condition>_<population>`.
+
+mod analysis;
+mod auc;
+pub mod config;
+mod figures;
+pub mod predictor;
+mod report;
+pub mod run;
+
+use std::collections::BTreeMap;
+
+pub use config::Config;
+pub use predictor::{Population, Predictor, Row};
+pub use run::{Case, Setup};
+
+use crate::harness::{Ctx, Experiment, Result, TableOut};
+use crate::layout::Layout;
+
+pub use crate::page::predictive::SECTION_MD;
+
+/// The predictive-validity experiment.
+pub struct Predictive;
+
+/// Each map's `eps_FIM` per condition, `(condition, map label)`.
+fn thresholds(config: &Config, quick: bool) -> Result<BTreeMap<(String, String), f64>> {
+    let inputs = run::Inputs::load(config, quick)?;
+    let mut out = BTreeMap::new();
+    for c in &config.conditions {
+        let spec = inputs.rrt.build_for(c)?;
+        for v in config.variants()? {
+            let eps = crate::planning::threshold_for(&v, &spec)
+                .map_err(crate::harness::HarnessError::Experiment)?;
+            out.insert((c.clone(), v.label()), eps);
+        }
+    }
+    Ok(out)
+}
+
+impl Experiment for Predictive {
+    const NAME: &'static str = "predictive";
+    const REVISION: u32 = 1;
+    const CASE_LISTS: &'static [&'static str] = &["conditions", "landmark_sets", "free.poses"];
+    const PARALLEL: bool = false;
+    type Config = Config;
+    type Case = Case;
+    type Row = Row;
+    type Setup = Setup;
+
+    fn cases_at(config: &Config, layout: &Layout) -> Result<Vec<Case>> {
+        config.check()?;
+        let mut out = Vec::new();
+        for c in &config.conditions {
+            for l in &config.landmark_sets {
+                let case = |population, first, count| Case {
+                    population,
+                    condition: c.clone(),
+                    landmarks: l.clone(),
+                    first,
+                    count,
+                    inputs: run::case_inputs(config, layout, population, c, l),
+                };
+                out.push(case(Population::Planned, 0, 0));
+                let mut first = 0;
+                while first < config.free.poses {
+                    let n = config.free.per_case.min(config.free.poses - first);
+                    out.push(case(Population::Free, first, n));
+                    first += n;
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    fn case_inputs(case: &Case, _layout: &Layout) -> Vec<std::path::PathBuf> {
+        case.inputs.clone()
+    }
+
+    fn case_id(case: &Case) -> String {
+        case.id()
+    }
+
+    fn setup_in(config: &Config, layout: &Layout, quick: bool) -> Result<Setup> {
+        Setup::new(config, layout, quick)
+    }
+
+    fn run(case: &Case, ctx: &Ctx<'_, Self>) -> Result<Vec<Row>> {
+        run::run(case, ctx.config, ctx.setup()?)
+    }
+
+    fn tables(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
+        let analysed = report::analyse(ctx.config, rows);
+        let eps = thresholds(ctx.config, ctx.quick)?;
+        Ok(vec![
+            TableOut::of("summary", &report::auc_rows(ctx.config, &analysed))?,
+            TableOut::of("claims", &report::claim_rows(ctx.config, &analysed))?,
+            TableOut::of("confusion", &report::confusion_rows(ctx.config, rows, &eps))?,
+        ])
+    }
+
+    fn figures(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<()> {
+        figures::draw(rows, &report::analyse(ctx.config, rows), ctx)
+    }
+
+    fn documents(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<(String, String)>> {
+        let analysed = report::analyse(ctx.config, rows);
+        let eps = thresholds(ctx.config, ctx.quick)?;
+        let text = report::markdown(
+            ctx.config,
+            &report::auc_rows(ctx.config, &analysed),
+            &report::claim_rows(ctx.config, &analysed),
+            &report::confusion_rows(ctx.config, rows, &eps),
+        );
+        Ok(vec![(SECTION_MD.to_string(), text)])
+    }
+}
