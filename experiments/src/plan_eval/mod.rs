@@ -20,8 +20,6 @@ pub mod tables;
 pub use config::Config;
 pub use run::{Case, Row, Setup};
 
-use fif_report::Table;
-
 use crate::harness::{Ctx, Experiment, HarnessError, Result, TableOut};
 use crate::layout::{Layout, RunKey};
 use crate::planning::MapVariant;
@@ -36,61 +34,73 @@ fn err(e: impl std::fmt::Display) -> HarnessError {
     HarnessError::Experiment(e.to_string())
 }
 
+/// The runs a planner's summary lists: key and, for a trajectory run, its kind.
+fn planner_runs(layout: &Layout, planner: &str) -> Result<Vec<(RunKey, Option<String>)>> {
+    let key = |condition: &str, config: &str, landmarks: &str, map: &str, seed| -> Result<RunKey> {
+        Ok(RunKey {
+            experiment: planner.into(),
+            condition: condition.into(),
+            config: config.into(),
+            landmarks: landmarks.into(),
+            map: MapVariant::parse(map).map_err(err)?,
+            seed,
+        })
+    };
+    match planner {
+        "rrt" => {
+            if !layout
+                .artifact(&crate::rrt::SUMMARY)
+                .with_extension("parquet")
+                .exists()
+            {
+                return Ok(Vec::new());
+            }
+            crate::harness::table::read(layout, &crate::rrt::SUMMARY)?
+                .iter()
+                .map(|r| {
+                    Ok((
+                        key(&r.condition, &r.config, &r.landmarks, &r.map, Some(r.seed))?,
+                        None,
+                    ))
+                })
+                .collect()
+        }
+        "trajopt" => {
+            if !layout
+                .artifact(&crate::trajopt::SUMMARY)
+                .with_extension("parquet")
+                .exists()
+            {
+                return Ok(Vec::new());
+            }
+            crate::harness::table::read(layout, &crate::trajopt::SUMMARY)?
+                .iter()
+                .map(|r| {
+                    Ok((
+                        key(&r.condition, &r.config, &r.landmarks, &r.map, None)?,
+                        Some(r.kind.clone()),
+                    ))
+                })
+                .collect()
+        }
+        other => Err(err(format!("planner '{other}': expected rrt or trajopt"))),
+    }
+}
+
 /// The runs of `planner` listed in its summary under `layout` (none when it has not run).
 fn planner_cases(config: &Config, layout: &Layout, planner: &str) -> Result<Vec<Case>> {
-    let path = layout.results(planner).join("summary.csv");
-    let Ok(t) = Table::read_csv(&path) else {
-        return Ok(Vec::new());
-    };
-    let col = |n: &str| {
-        t.str_column(n)
-            .map_err(|e| err(format!("{}: {e}", path.display())))
-    };
-    let (cond, cfg, lm, map) = (
-        col("condition")?,
-        col("config")?,
-        col("landmarks")?,
-        col("map")?,
-    );
-    let seeds = (planner == "rrt")
-        .then(|| {
-            t.f64_column("seed")
-                .map_err(|e| err(format!("{}: {e}", path.display())))
-        })
-        .transpose()?;
-    let kinds = (planner == "trajopt").then(|| col("kind")).transpose()?;
     let mut cases = Vec::new();
-    for i in 0..cond.len() {
-        let key = RunKey {
-            experiment: planner.into(),
-            condition: cond[i].clone(),
-            config: cfg[i].clone(),
-            landmarks: lm[i].clone(),
-            map: MapVariant::parse(&map[i]).map_err(err)?,
-            seed: match &seeds {
-                Some(s) if s[i].is_finite() && s[i] >= 0.0 && s[i].fract() == 0.0 => {
-                    Some(s[i] as u64)
-                }
-                Some(s) => {
-                    return Err(err(format!(
-                        "{}: seed {} is not a seed",
-                        path.display(),
-                        s[i]
-                    )));
-                }
-                None => None,
-            },
-        };
+    for (key, kind) in planner_runs(layout, planner)? {
         let poses = layout.run_poses(&key);
         let bytes = std::fs::read(&poses).map_err(|e| err(format!("{}: {e}", poses.display())))?;
         // A planner that found no path writes a header only: no views to localize.
         if bytes.iter().filter(|&&b| b == b'\n').count() <= 1 {
             continue;
         }
-        let stride = match (planner, kinds.as_ref().map(|k| k[i].as_str())) {
-            ("rrt", _) => config.rrt_stride,
-            (_, Some("random")) => config.random_stride,
-            _ => config
+        let stride = match kind.as_deref() {
+            None => config.rrt_stride,
+            Some("random") => config.random_stride,
+            Some(_) => config
                 .trajopt_stride_of
                 .get(&key.condition)
                 .copied()
@@ -163,5 +173,53 @@ impl Experiment for PlanEval {
 
     fn figures(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<()> {
         figures::draw(rows, ctx)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed planners' summaries read as their row types (a renamed or retyped field
+    /// would fail here, naming the file), and every run with a path is a case.
+    #[test]
+    fn the_committed_runs_are_read_through_their_row_types() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let layout = Layout::reading(&root.join("results"));
+        let rrt = planner_runs(&layout, "rrt").unwrap();
+        let traj = planner_runs(&layout, "trajopt").unwrap();
+        assert_eq!((rrt.len(), traj.len()), (540, 432));
+        assert!(
+            rrt.iter()
+                .all(|(k, kind)| k.seed.is_some() && kind.is_none())
+        );
+        assert!(
+            traj.iter()
+                .all(|(k, kind)| k.seed.is_none() && kind.is_some())
+        );
+        let config: Config = crate::harness::config::load(
+            &crate::harness::config::default_path("plan_eval"),
+            false,
+            &[],
+        )
+        .unwrap()
+        .config;
+        let cases = planner_cases(&config, &layout, "rrt").unwrap();
+        let views = crate::harness::table::read(&layout, &VIEWS).unwrap();
+        let localized: std::collections::BTreeSet<String> = views
+            .iter()
+            .filter(|v| v.planner == "rrt")
+            .map(|v| {
+                format!(
+                    "{}/{}/{}/{}/{}",
+                    v.condition, v.config, v.landmarks, v.map, v.seed
+                )
+            })
+            .collect();
+        assert_eq!(
+            cases.len(),
+            localized.len(),
+            "one case per localized RRT* run"
+        );
     }
 }

@@ -504,7 +504,36 @@ pub fn markdown(
         }
         s.push('\n');
     }
-    s.push_str("\nThe other rows of each claim (C1 per field variant, C3 per family) are in `results/predictive/claims.csv`, the AUC per landmark set in `results/predictive/summary.csv`.\n\n");
+    s.push_str("\nThe rows beside the deciding ones (C1 per field variant at the Bonferroni level, C3 per family; they decide nothing):\n\n| condition | claim | term | planned views | free sample |\n|---|---|---|---|---|\n");
+    for c in &config.conditions {
+        let terms: Vec<(&str, &str)> = claims
+            .iter()
+            .filter(|r| &r.condition == c && !r.decides)
+            .map(|r| (r.claim.as_str(), r.term.as_str()))
+            .fold(Vec::new(), |mut v, t| {
+                if !v.contains(&t) {
+                    v.push(t);
+                }
+                v
+            });
+        for (id, term) in terms {
+            let cell = |pop: &str| {
+                claims
+                    .iter()
+                    .find(|r| {
+                        &r.condition == c && r.population == pop && r.claim == id && r.term == term
+                    })
+                    .map_or("-".to_string(), interval)
+            };
+            let _ = writeln!(
+                s,
+                "| {c} | {id} | {term} | {} | {} |",
+                cell("planned"),
+                cell("free")
+            );
+        }
+    }
+    s.push_str("\nThe AUC per landmark set: `results/predictive/summary.csv`.\n\n");
     s.push_str("The threshold `metric >= eps_FIM` (RRT*'s, Sec. V-B) as a classifier, free sample (how often \"localizable\" registers; how often a refused view registers anyway):\n\n| condition | landmarks | map | admitted | registered of admitted | refused | registered of refused |\n|---|---|---|---|---|---|---|\n");
     for r in conf.iter().filter(|r| r.population == Population::Free) {
         let pct = |x: f64| {
@@ -650,6 +679,27 @@ mod tests {
         // GP-det reversed equals PC-det: the difference is 0, inside its interval.
         assert_eq!(verdict(&claims, "planned", "C2"), "reproduced");
         assert_eq!(verdict(&claims, "both", "C1"), "not run", "no free views");
+    }
+
+    /// The README quotes the committed claims table (the first table of the section).
+    #[test]
+    fn the_readme_quotes_the_committed_claims() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let md = root
+            .join("results/predictive")
+            .join(crate::page::predictive::SECTION_MD);
+        let section = std::fs::read_to_string(&md).expect("the committed section");
+        let lines: Vec<&str> = section
+            .lines()
+            .skip_while(|l| !l.starts_with("| "))
+            .take_while(|l| l.starts_with("| ") || l.starts_with("|---"))
+            .filter(|l| l.starts_with("| "))
+            .collect();
+        assert!(
+            lines.len() >= 7,
+            "header and 3 claims x 2 conditions: {lines:?}"
+        );
+        crate::readme_quote::assert_readme_quotes(&lines);
     }
 
     #[test]

@@ -28,6 +28,9 @@ use crate::worlds::run_keys;
 /// The RRT* experiment.
 pub struct Rrt;
 
+/// One row per run (`results/planning/rrt/summary.*`).
+pub const SUMMARY: crate::layout::Artifact<Row> = crate::layout::Artifact::new("rrt", "summary");
+
 /// Per condition and map: how many runs found a path and how many were inert.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VariantRow {
@@ -102,7 +105,7 @@ impl Experiment for Rrt {
 
     fn tables(rows: &[Row], _ctx: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
         Ok(vec![
-            TableOut::of("summary", rows)?,
+            TableOut::artifact(&SUMMARY, rows)?,
             TableOut::of("variants", &variants(rows))?.with_markdown("variants", 3),
             TableOut::of("memory", &memory(rows))?,
         ])

@@ -28,6 +28,10 @@ use crate::worlds::run_keys;
 /// The trajectory-optimisation experiment.
 pub struct TrajOpt;
 
+/// One row per run (`results/planning/trajopt/summary.*`).
+pub const SUMMARY: crate::layout::Artifact<Row> =
+    crate::layout::Artifact::new("trajopt", "summary");
+
 /// One line of Table `tb:traj_aver_iter_times`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IterRow {
@@ -94,7 +98,7 @@ impl Experiment for TrajOpt {
 
     fn tables(rows: &[Row], _: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
         Ok(vec![
-            TableOut::of("summary", rows)?,
+            TableOut::artifact(&SUMMARY, rows)?,
             TableOut::of("traj_aver_iter_times", &iteration_table(rows))?
                 .with_markdown("traj_aver_iter_times", 3),
         ])
