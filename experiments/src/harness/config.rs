@@ -88,6 +88,16 @@ pub fn set_overlay(set: &str) -> std::result::Result<toml::Table, String> {
     }
 }
 
+/// A path a config names (another experiment's config): as given when it exists or is absolute
+/// (relative to the current folder), else under the source tree this binary was built from (as
+/// [`default_path`] finds experiment configs).
+pub fn resolve(p: &Path) -> PathBuf {
+    if p.exists() || p.is_absolute() {
+        return p.to_path_buf();
+    }
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
+}
+
 /// The config file of `experiment`: `experiments/config/<experiment>.toml` under the current
 /// folder, else the one of the source tree this binary was built from.
 pub fn default_path(experiment: &str) -> PathBuf {

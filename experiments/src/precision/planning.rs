@@ -16,7 +16,8 @@ use rand::{RngExt, SeedableRng};
 
 use super::Row;
 use super::sim::median_max;
-use crate::harness::{HarnessError, Result, config};
+use crate::harness::config::{self, resolve};
+use crate::harness::{HarnessError, Result};
 use crate::layout::Layout;
 use crate::planning::{
     LatticeSelection, MapBuildSpec, MapVariant, Objective, PlanningMap, WarehouseSelector,
@@ -113,15 +114,6 @@ impl PlanSetup {
             layout.landmark_set(&p.condition, &p.landmark_set),
         ]
     }
-}
-
-/// A config path as given (relative to the current folder), else under the source tree this
-/// binary was built from (as the harness finds experiment configs).
-fn resolve(p: &std::path::Path) -> PathBuf {
-    if p.exists() || p.is_absolute() {
-        return p.to_path_buf();
-    }
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
 }
 
 /// The planners' lattice and the landmarks each of its points admits (computed once).

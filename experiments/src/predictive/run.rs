@@ -12,7 +12,8 @@ use serde::Serialize;
 
 use super::config::Config;
 use super::predictor::{Population, Predictor, Row};
-use crate::harness::{HarnessError, Result, config};
+use crate::harness::config::{self, resolve};
+use crate::harness::{HarnessError, Result};
 use crate::layout::{Layout, RunKey};
 use crate::planning::{MapVariant, WarehouseSelector, condition};
 use crate::worlds::{WorldMaps, Worlds};
@@ -94,16 +95,6 @@ impl Inputs {
         rrt.check()?;
         let eval = config::load(&resolve(&config.plan_eval_config), quick, &[])?.config;
         Ok(Self { rrt, eval })
-    }
-}
-
-/// A config path as given (relative to the current folder), else under the source tree this
-/// binary was built from (as the harness finds experiment configs).
-pub fn resolve(p: &std::path::Path) -> PathBuf {
-    if p.exists() || p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
     }
 }
 
