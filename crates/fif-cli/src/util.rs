@@ -35,20 +35,14 @@ pub fn load_gp_params(path: Option<&Path>) -> CliResult<Option<GpParams>> {
 }
 
 /// The camera and visibility model that `spec` and `files` ask for (`None` for `pc`). Refuses
-/// what would otherwise be silently ignored: `--gp-params` with a model other than `gp`, and (in
-/// `fif_core::ModelSpec::visibility`, as every front end) a `--camera` whose half FoV differs from
-/// the GP parameters' `hfov_deg`.
+/// (in `fif_core::ModelSpec::visibility`, as every front end) what would otherwise be silently
+/// ignored: `--gp-params` with a model other than `gp`, and a `--camera` whose half FoV differs
+/// from the GP parameters' `hfov_deg`.
 pub fn resolve_model(
     spec: &ModelSpec,
     files: &ModelFiles,
 ) -> CliResult<(PinholeCamera, Option<VisibilityModel>)> {
     let camera = load_camera(files.camera.as_deref())?;
-    let is_gp = matches!(spec, ModelSpec::Gp { .. });
-    if files.gp_params.is_some() && !is_gp {
-        return Err(format!(
-            "--gp-params applies to gp models only, not --model {spec}"
-        ));
-    }
     let gp = load_gp_params(files.gp_params.as_deref())?;
     let given = files.camera.as_ref().map(|_| &camera);
     let model = spec.visibility(given, gp.as_ref()).map_err(|e| {

@@ -826,7 +826,10 @@ fn regression_options_silently_ignored() {
             "--out",
             s(&out),
         ],
-        &["--gp-params applies to gp models only"],
+        &[
+            "--model quad:0.5 with --gp-params",
+            "apply to gp models only",
+        ],
     );
     // The GP's FoV must match the camera's: a 60 deg half-FoV camera is refused for gp:30.
     let wide = d.file(

@@ -66,6 +66,15 @@ impl ModelSpec {
         camera: Option<&PinholeCamera>,
         gp_params: Option<&GpParams>,
     ) -> Result<Option<VisibilityModel>> {
+        if gp_params.is_some() && !matches!(self, ModelSpec::Gp { .. }) {
+            // Every front end gets this refusal: GP parameters with another model would be
+            // silently ignored.
+            return Err(FifError::InvalidParameter {
+                what: "GP parameters".into(),
+                value: format!("given with model {self}"),
+                why: "GP parameters apply to gp models only".into(),
+            });
+        }
         let paper = PinholeCamera::default();
         let lens = camera.unwrap_or(&paper);
         Ok(Some(match *self {
@@ -199,6 +208,21 @@ impl FromStr for ModelSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 29, cause 4: GP parameters with another model were ignored by every front end but
+    /// the CLI; the refusal is here now, for all of them.
+    #[test]
+    fn gp_parameters_with_a_model_other_than_gp_are_refused() {
+        let gp = GpVisibility::shipped(30).unwrap().params().clone();
+        for s in ["quad:0.5", "poly:4", "quad-trace:0.8", "pc"] {
+            let spec: ModelSpec = s.parse().unwrap();
+            let e = spec.visibility(None, Some(&gp)).unwrap_err().to_string();
+            assert!(e.contains("gp models only") && e.contains(s), "{s}: {e}");
+            assert!(spec.visibility(None, None).is_ok(), "{s} without them");
+        }
+        let gp30: ModelSpec = "gp:30".parse().unwrap();
+        assert!(gp30.visibility(None, Some(&gp)).unwrap().is_some());
+    }
 
     #[test]
     fn model_strings_round_trip() {

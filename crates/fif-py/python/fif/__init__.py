@@ -26,6 +26,8 @@ never half of one. Maps pickle (a field as its file's bytes), so they go to work
 
 from __future__ import annotations
 
+import os as _os
+
 import numpy as _np
 
 from . import _fif
@@ -51,11 +53,41 @@ METRICS = ("det", "logdet", "mineig", "trace")
 
 
 def _float64(x, name):
+    """``x`` as contiguous float64, from real numbers only: complex (its imaginary part would be
+    dropped), boolean, date/time, text and masked arrays (their mask would be dropped) are
+    refused with a ``ValueError`` naming ``name``."""
+    if isinstance(x, _np.ma.MaskedArray):
+        raise ValueError(f"{name}: a masked array (its mask would be ignored); pass .filled() or .compressed()")
     try:
-        a = _np.asarray(x, dtype=_np.float64)
+        raw = _np.asarray(x)
     except (TypeError, ValueError) as e:
         raise ValueError(f"{name}: cannot be read as float64 numbers ({e})") from None
+    if raw.dtype.kind not in "fiuO":
+        raise ValueError(f"{name}: dtype {raw.dtype} cannot be read as float64 numbers (real floats or integers only)")
+    try:
+        a = _np.asarray(raw, dtype=_np.float64)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"{name}: cannot be read as float64 numbers ({e})") from None
+    if raw.dtype.kind == "O" and any(isinstance(v, (bool, _np.bool_, complex)) for v in raw.flat):
+        raise ValueError(f"{name}: holds booleans or complex numbers, not real numbers")
     return _np.ascontiguousarray(a)
+
+
+def _path(path, name="path"):
+    """A file path from ``str``, ``bytes`` or ``os.PathLike`` (bytes decoded as the OS does)."""
+    try:
+        return _os.fsdecode(_os.fspath(path))
+    except TypeError:
+        raise TypeError(f"{name} must be a str, bytes or os.PathLike, got {type(path).__name__}") from None
+
+
+def _at(at, default):
+    """The query mode: ``default`` only for ``None`` (``''``, ``0`` or ``False`` are not a mode)."""
+    if at is None:
+        return default
+    if not isinstance(at, str):
+        raise ValueError(f"at must be 'trilinear' or 'nearest', got {at!r}")
+    return at
 
 
 def _points(x, name):
@@ -100,7 +132,7 @@ class _Map:
         the field's box; ``"nan"`` gives NaN there (see :meth:`Field.covers` for the mask).
         """
         flat, shape, single = _poses(poses)
-        out = self._inner._fim(flat, shape, at or self._default_at, outside)
+        out = self._inner._fim(flat, shape, _at(at, self._default_at), outside)
         return _unbatch(out, single)
 
     def metric(self, poses, metric="logdet", grad=False, at=None, outside="raise", degenerate="value"):
@@ -116,7 +148,7 @@ class _Map:
         """
         flat, shape, single = _poses(poses)
         out = self._inner._metric(
-            flat, shape, metric, grad, at or self._default_at, outside, degenerate
+            flat, shape, metric, grad, _at(at, self._default_at), outside, degenerate
         )
         return _unbatch(out, single)
 
@@ -128,7 +160,7 @@ class _Map:
         options are ``metric()``'s.
         """
         return self._inner.metric_at(
-            pose, metric, grad, at or self._default_at, outside, degenerate
+            pose, metric, grad, _at(at, self._default_at), outside, degenerate
         )
 
     def trace(self, poses, grad=False, at=None, outside="raise"):
@@ -153,7 +185,7 @@ class Field(_Map):
         camera=None,
         gp_params=None,
         view_dirs=None,
-        view_cone_deg=60.0,
+        view_cone_deg=None,
         range=(0.0, float("inf")),
         sigma=1.0,
         f32=False,
@@ -168,13 +200,17 @@ class Field(_Map):
         (each extent a whole multiple of ``res``). ``camera`` sets the quadratic's and polynomial's
         FoV; ``gp_params`` is the JSON text of a GP parameter file (default: the shipped one for
         N_s). ``view_dirs`` (``(N, 3)``, landmark towards the cameras that saw it) admits a landmark
-        only within ``view_cone_deg`` of it; ``range = (min, max)`` admits by distance.
+        only within ``view_cone_deg`` of it (default 60, the original's; without ``view_dirs`` it is
+        refused, since it would be ignored); ``range = (min, max)`` admits by distance.
         ``threads``: worker threads (default: all cores). ``memory_budget``: most bytes of factor
         storage (refused above it, before allocation). ``progress``: report lattice points done on
         stderr.
         """
         lm = _points(landmarks, "landmarks")
         dirs = None if view_dirs is None else _points(view_dirs, "view_dirs")
+        if view_cone_deg is not None and dirs is None:
+            raise ValueError(f"view_cone_deg = {view_cone_deg}: needs view_dirs (without them no cone is applied)")
+        cone = 60.0 if view_cone_deg is None else view_cone_deg
         inner = _fif.Field.build(
             lm,
             str(model),
@@ -184,7 +220,7 @@ class Field(_Map):
             camera,
             gp_params,
             dirs,
-            float(view_cone_deg),
+            float(cone),
             (float(range[0]), float(range[1])),
             float(sigma),
             bool(f32),
@@ -219,11 +255,11 @@ class Field(_Map):
     @classmethod
     def load(cls, path):
         """Loads a field file (checksum and header validated; ``FieldFileError`` if malformed)."""
-        return cls(_fif.Field.load(str(path)))
+        return cls(_fif.Field.load(_path(path)))
 
     def save(self, path):
         """Saves atomically (readable by ``fif eval --field``)."""
-        self._inner.save(str(path))
+        self._inner.save(_path(path))
 
     def covers(self, positions):
         """Whether each ``(M, 3)`` position (or the positions of ``(M, 7)`` poses) is in the box."""

@@ -87,7 +87,7 @@ class Field(_Map):
         camera: Optional[Camera] = None,
         gp_params: Optional[str] = None,
         view_dirs: Optional[ArrayLike] = None,
-        view_cone_deg: float = 60.0,
+        view_cone_deg: Optional[float] = None,
         range: Tuple[float, float] = (0.0, float("inf")),
         sigma: float = 1.0,
         f32: bool = False,

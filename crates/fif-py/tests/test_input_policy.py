@@ -1,0 +1,77 @@
+"""The input policy of the Python layer (issue 29, cause 4): numbers come in as real numbers or
+not at all, a mode is a mode, a path is the path given, and the library's refusals hold here as
+in the CLI."""
+
+import os
+
+import numpy as np
+import pytest
+
+import fif
+
+BOX = dict(box_min=(-2, -2, -2), box_max=(2, 2, 2), res=1.0)
+
+
+@pytest.fixture()
+def field(landmarks):
+    return fif.Field.build(landmarks, "quad:0.5", **BOX)
+
+
+@pytest.mark.parametrize(
+    "bad, why",
+    [
+        (lambda a: a.astype(complex) + 1j, "complex"),
+        (lambda a: a > 0, "bool"),
+        (lambda a: np.zeros(a.shape, dtype="datetime64[s]"), "datetime64"),
+        (lambda a: a.astype(str), "<U"),
+        (lambda a: np.ma.masked_less(a, 0.0), "masked"),
+    ],
+)
+def test_arrays_that_are_not_real_numbers_are_refused_naming_the_argument(landmarks, bad, why):
+    with pytest.raises(ValueError, match=rf"landmarks: .*{why}"):
+        fif.Field.build(bad(landmarks), "quad:0.5", **BOX)
+
+
+def test_integers_and_float32_are_real_numbers(landmarks, poses, field):
+    p32 = poses.astype(np.float32)
+    assert np.array_equal(field.metric(p32, "trace"), field.metric(p32.astype(np.float64), "trace"))
+    ints = np.round(landmarks * 10).astype(np.int64)
+    fif.Field.build(ints, "quad:0.5", box_min=(-20, -20, -20), box_max=(20, 20, 20), res=10.0)
+
+
+@pytest.mark.parametrize("at", ["", 0, False])
+def test_a_mode_that_is_falsy_is_not_the_default(poses, field, at):
+    with pytest.raises(ValueError, match="at"):
+        field.metric(poses, "trace", at=at)
+    with pytest.raises(ValueError, match="at"):
+        field.fim(poses, at=at)
+
+
+def test_bytes_and_pathlike_paths_name_the_same_file(tmp_path, poses, field):
+    p = tmp_path / "f.fif"
+    field.save(os.fsencode(str(p)))
+    assert p.exists(), "bytes are decoded as the OS does, not written to a file named b'...'"
+    assert not any(x.name.startswith("b'") for x in tmp_path.iterdir())
+    back = fif.Field.load(p)
+    assert np.array_equal(back.metric(poses, "trace"), field.metric(poses, "trace"))
+    with pytest.raises(TypeError, match="path"):
+        field.save(3)
+
+
+def test_gp_parameters_with_another_model_are_refused_by_the_library(landmarks):
+    text = fif.fit_gp(10, landmarks=40, seed=1)
+    with pytest.raises(ValueError, match="gp models only"):
+        fif.Field.build(landmarks, "quad:0.5", gp_params=text, **BOX)
+    fif.Field.build(landmarks, "gp:10", gp_params=text, **BOX)
+
+
+def test_a_view_cone_without_view_directions_is_refused(landmarks, poses):
+    with pytest.raises(ValueError, match="view_cone_deg.*view_dirs"):
+        fif.Field.build(landmarks, "quad:0.5", view_cone_deg=30.0, **BOX)
+    dirs = -landmarks / np.linalg.norm(landmarks, axis=1, keepdims=True)
+    # The GP's visibility is positive, so every admitted landmark adds information.
+    wide = fif.Field.build(landmarks, "gp:30", view_dirs=dirs, **BOX)
+    narrow = fif.Field.build(landmarks, "gp:30", view_dirs=dirs, view_cone_deg=10.0, **BOX)
+    # The cone is applied: a narrower one admits fewer landmarks, so less information.
+    a, b = narrow.metric(poses, "trace"), wide.metric(poses, "trace")
+    assert np.all(a <= b + 1e-12) and np.any(a < b)
