@@ -17,8 +17,15 @@ impl Drop for Root {
 /// A temp root with the shipped config of `name` and its quick overlay, with stand-ins allowed
 /// (or not); the field cache is the output root's (`Layout::cache`).
 fn make_root(name: &str, stand_in: bool) -> (Root, PathBuf) {
-    let root =
-        std::env::temp_dir().join(format!("fif-exp-{name}-{}-{stand_in}", std::process::id()));
+    make_root_tagged(name, stand_in, "")
+}
+
+/// As [`make_root`], in a folder of its own for `tag` (tests run in parallel in one process).
+fn make_root_tagged(name: &str, stand_in: bool, tag: &str) -> (Root, PathBuf) {
+    let root = std::env::temp_dir().join(format!(
+        "fif-exp-{name}{tag}-{}-{stand_in}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&root);
     std::fs::create_dir_all(&root).unwrap();
     let text = std::fs::read_to_string(format!("config/{name}.toml")).unwrap();
@@ -173,4 +180,59 @@ fn quick_trajopt_writes_runs_and_a_missing_landmark_file_is_one_error() {
         !ok && log.contains("paper-like/r2-a20.csv") && log.contains("not found"),
         "{log}"
     );
+}
+
+/// The machine-independent budget (issue 24, item 3): with a number of samples and no time
+/// budget, a seed plans the same path on any machine and under any load; the paper's budget
+/// (time) stays the main runs'.
+#[test]
+fn a_sample_budget_plans_the_same_paths_twice() {
+    let plan = || {
+        let (root, cfg) = make_root_tagged("rrt", true, "-samples");
+        let text = std::fs::read_to_string(&cfg)
+            .unwrap()
+            .replace("time_budget_s = 15.0", "max_iterations = 400");
+        std::fs::write(&cfg, text).unwrap();
+        let quick = root.0.join("rrt.quick.toml");
+        let overlay = std::fs::read_to_string(&quick)
+            .unwrap()
+            .replace("time_budget_s = 3.0", "max_iterations = 300");
+        std::fs::write(&quick, overlay).unwrap();
+        let out = root.0.join("out");
+        let (ok, log) = run(env!("CARGO_BIN_EXE_rrt"), &cfg, &out);
+        assert!(ok, "{log}");
+        let mut paths = Vec::new();
+        for e in walk(&out.join("results/planning/rrt")) {
+            if e.ends_with(fif_experiments::layout::RRT_POSES) {
+                let rel = e.strip_prefix(&out).unwrap().to_path_buf();
+                paths.push((rel, std::fs::read(&e).unwrap()));
+            }
+        }
+        paths.sort();
+        let (header, rows) = table(&out.join("results/planning/rrt/summary.csv"));
+        let it = header.iter().position(|h| h == "iterations").unwrap();
+        assert!(
+            rows.iter().all(|r| r[it] == "300"),
+            "every run draws 300 samples"
+        );
+        drop(root);
+        paths
+    };
+    let first = plan();
+    let second = plan();
+    assert!(!first.is_empty());
+    assert_eq!(first, second, "the same poses, byte for byte");
+}
+
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
 }
