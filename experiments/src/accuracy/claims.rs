@@ -5,52 +5,56 @@ use std::path::Path;
 
 use fif_report::table::format_number;
 
-use crate::page::{Checks, load, run_line};
+use fif_core::ModelSpec;
+
+use crate::page::{Checks, run_line};
 
 /// The results-page section of `accuracy`, from `dir/accuracy/` (a "not run yet" line without data).
 pub fn section(dir: &Path) -> Result<String, String> {
     let f = |v: f64| format_number(v, 2);
     let mut s = String::new();
     s.push_str("## FIM accuracy (Table `tb:sim_fim_acc`)\n\n");
-    match load(dir, "accuracy") {
-        Some(t) => {
-            let (maps, ats) = (
-                t.str_column("map").map_err(|e| e.to_string())?,
-                t.str_column("at").map_err(|e| e.to_string())?,
-            );
-            let (med, p25, p75) = (
-                t.f64_column("median_pct").map_err(|e| e.to_string())?,
-                t.f64_column("p25_pct").map_err(|e| e.to_string())?,
-                t.f64_column("p75_pct").map_err(|e| e.to_string())?,
-            );
-            let paper = t
-                .f64_column("paper_median_pct")
-                .map_err(|e| e.to_string())?;
+    let layout = crate::layout::Layout::reading(dir);
+    let path = layout
+        .artifact(&super::tables::SUMMARY)
+        .with_extension("parquet");
+    let rows = if path.exists() {
+        Some(
+            crate::harness::table::read(&layout, &super::tables::SUMMARY)
+                .map_err(|e| e.to_string())?,
+        )
+    } else {
+        None
+    };
+    match rows {
+        Some(rows) => {
             s.push_str("Median relative Frobenius difference (eq. `fim_rel_diff`) to the exact point-cloud FIM, in percent (p25 to p75).\n\n| map | ours, nearest | paper | ours, trilinear vs the FIM at the pose |\n|---|---|---|---|\n");
             let (mut gp, mut quad) = (Checks::default(), Checks::default());
-            for i in 0..maps.len() {
-                if ats[i] != "nearest" {
-                    continue;
-                }
-                let tri = (0..maps.len())
-                    .find(|&j| maps[j] == maps[i] && ats[j] == "trilinear")
-                    .map(|j| med[j])
-                    .unwrap_or(f64::NAN);
+            for r in rows.iter().filter(|r| r.at == "nearest") {
+                let tri = rows
+                    .iter()
+                    .find(|t| t.map == r.map && t.at == "trilinear")
+                    .map_or(f64::NAN, |t| t.median_pct);
                 let _ = writeln!(
                     s,
                     "| {} | {} ({} to {}) | {} | {} |",
-                    maps[i],
-                    f(med[i]),
-                    f(p25[i]),
-                    f(p75[i]),
-                    f(paper[i]),
+                    r.map,
+                    f(r.median_pct),
+                    f(r.p25_pct),
+                    f(r.p75_pct),
+                    f(r.paper_median_pct),
                     f(tri)
                 );
-                if paper[i].is_finite() {
-                    if maps[i].starts_with("G-") {
-                        gp.check((med[i] - paper[i]).abs() <= 1.5);
-                    } else if maps[i].starts_with("Q-") {
-                        quad.check((med[i] - paper[i]).abs() <= 0.25 * paper[i]);
+                if r.paper_median_pct.is_finite() {
+                    let family = r.map.parse::<crate::MapName>()?.spec;
+                    match family {
+                        ModelSpec::Gp { .. } => {
+                            gp.check((r.median_pct - r.paper_median_pct).abs() <= 1.5)
+                        }
+                        ModelSpec::Quadratic { .. } => quad.check(
+                            (r.median_pct - r.paper_median_pct).abs() <= 0.25 * r.paper_median_pct,
+                        ),
+                        _ => {}
                     }
                 }
             }

@@ -49,7 +49,7 @@ impl Experiment for Accuracy {
     fn tables(rows: &[Row], _ctx: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
         Ok(vec![
             TableOut::of("raw", rows)?,
-            TableOut::of("summary", &tables::summary(rows))?.with_markdown("table", 2),
+            TableOut::artifact(&tables::SUMMARY, &tables::summary(rows))?.with_markdown("table", 2),
         ])
     }
 }

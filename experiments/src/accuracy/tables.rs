@@ -24,6 +24,10 @@ pub struct SummaryRow {
     pub paper_median_pct: f64,
 }
 
+/// The summary table (`results/accuracy/summary.*`), read by the results page.
+pub const SUMMARY: crate::layout::Artifact<SummaryRow> =
+    crate::layout::Artifact::new("accuracy", "summary");
+
 /// The summary of `rows`, in the order the (map, mode) groups first appear.
 pub fn summary(rows: &[Row]) -> Vec<SummaryRow> {
     let mut groups: Vec<((&str, &str), Vec<f64>)> = Vec::new();
