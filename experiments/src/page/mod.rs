@@ -223,15 +223,20 @@ mod tests {
     #[test]
     fn a_page_rule_over_maps_that_did_not_run_says_not_run() {
         let dir = std::env::temp_dir().join(format!("fif-page-not-run-{}", std::process::id()));
-        let acc = dir.join("accuracy");
-        std::fs::create_dir_all(&acc).unwrap();
-        std::fs::write(
-            acc.join("summary.csv"),
-            "map,at,median_pct,p25_pct,p75_pct,paper_median_pct\n\
-             G-I-70,nearest,9.4,5.0,14.0,9.5\n\
-             G-I-70,trilinear,9.0,5.0,14.0,NaN\n",
-        )
-        .unwrap();
+        let row = |at: &str, paper: f64| crate::accuracy::SummaryRow {
+            map: "G-I-70".into(),
+            at: at.into(),
+            median_pct: 9.4,
+            p25_pct: 5.0,
+            p75_pct: 14.0,
+            n: 10,
+            paper_median_pct: paper,
+        };
+        // Written as the accuracy experiment writes it (through its row type).
+        crate::harness::table::table(&[row("nearest", 9.5), row("trilinear", f64::NAN)])
+            .unwrap()
+            .write(&dir.join("accuracy"), "summary")
+            .unwrap();
         let s = crate::accuracy::claims::section(&dir).unwrap();
         let _ = std::fs::remove_dir_all(&dir);
         assert!(s.contains("GP: **reproduced**"), "{s}");
