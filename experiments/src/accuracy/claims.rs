@@ -15,17 +15,8 @@ pub fn section(dir: &Path) -> Result<String, String> {
     let mut s = String::new();
     s.push_str("## FIM accuracy (Table `tb:sim_fim_acc`)\n\n");
     let layout = crate::layout::Layout::reading(dir);
-    let path = layout
-        .artifact(&super::tables::SUMMARY)
-        .with_extension("parquet");
-    let rows = if path.exists() {
-        Some(
-            crate::harness::table::read(&layout, &super::tables::SUMMARY)
-                .map_err(|e| e.to_string())?,
-        )
-    } else {
-        None
-    };
+    let rows = crate::harness::table::read_if_written(&layout, &super::tables::SUMMARY)
+        .map_err(|e| e.to_string())?;
     match rows {
         Some(rows) => {
             s.push_str("Median relative Frobenius difference (eq. `fim_rel_diff`) to the exact point-cloud FIM, in percent (p25 to p75).\n\n| map | ours, nearest | paper | ours, trilinear vs the FIM at the pose |\n|---|---|---|---|\n");

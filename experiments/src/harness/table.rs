@@ -23,6 +23,18 @@ pub fn read<R: DeserializeOwned>(layout: &Layout, a: &Artifact<R>) -> Result<Vec
     rows(&t).map_err(|e| bad(e.to_string()))
 }
 
+/// As [`read`], or `None` when the artifact was not written (its experiment has not run there).
+pub fn read_if_written<R: DeserializeOwned>(
+    layout: &Layout,
+    a: &Artifact<R>,
+) -> Result<Option<Vec<R>>, HarnessError> {
+    if layout.artifact(a).with_extension("parquet").exists() {
+        read(layout, a).map(Some)
+    } else {
+        Ok(None)
+    }
+}
+
 /// The rows of `t` as `R` (the inverse of [`table`]): each row's cells by column name.
 pub fn rows<R: DeserializeOwned>(t: &Table) -> Result<Vec<R>, HarnessError> {
     let columns = t

@@ -46,43 +46,24 @@ fn planner_runs(layout: &Layout, planner: &str) -> Result<Vec<(RunKey, Option<St
             seed,
         })
     };
+    use crate::harness::table::read_if_written;
     match planner {
-        "rrt" => {
-            if !layout
-                .artifact(&crate::rrt::SUMMARY)
-                .with_extension("parquet")
-                .exists()
-            {
-                return Ok(Vec::new());
-            }
-            crate::harness::table::read(layout, &crate::rrt::SUMMARY)?
-                .iter()
-                .map(|r| {
-                    Ok((
-                        key(&r.condition, &r.config, &r.landmarks, &r.map, Some(r.seed))?,
-                        None,
-                    ))
-                })
-                .collect()
-        }
-        "trajopt" => {
-            if !layout
-                .artifact(&crate::trajopt::SUMMARY)
-                .with_extension("parquet")
-                .exists()
-            {
-                return Ok(Vec::new());
-            }
-            crate::harness::table::read(layout, &crate::trajopt::SUMMARY)?
-                .iter()
-                .map(|r| {
-                    Ok((
-                        key(&r.condition, &r.config, &r.landmarks, &r.map, None)?,
-                        Some(r.kind.clone()),
-                    ))
-                })
-                .collect()
-        }
+        "rrt" => read_if_written(layout, &crate::rrt::SUMMARY)?
+            .unwrap_or_default()
+            .iter()
+            .map(|r| {
+                let k = key(&r.condition, &r.config, &r.landmarks, &r.map, Some(r.seed))?;
+                Ok((k, None))
+            })
+            .collect(),
+        "trajopt" => read_if_written(layout, &crate::trajopt::SUMMARY)?
+            .unwrap_or_default()
+            .iter()
+            .map(|r| {
+                let k = key(&r.condition, &r.config, &r.landmarks, &r.map, None)?;
+                Ok((k, Some(r.kind.clone())))
+            })
+            .collect(),
         other => Err(err(format!("planner '{other}': expected rrt or trajopt"))),
     }
 }
