@@ -48,7 +48,8 @@ impl Sample {
         sets: &[String],
         predictors: &[Predictor],
     ) -> Self {
-        let mut units: Vec<String> = Vec::new();
+        // Each cluster's index, in the order of first appearance.
+        let mut units: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         let mut stratum = Vec::new();
         let mut s = Self {
             sets: Vec::new(),
@@ -83,17 +84,14 @@ impl Sample {
                     Population::Planned => format!("{set}/{}", r.unit),
                     Population::Free => r.unit.clone(),
                 };
-                let k = match units.iter().position(|u| *u == name) {
-                    Some(k) => k,
-                    None => {
-                        units.push(name);
-                        stratum.push(match population {
-                            Population::Planned => set_index,
-                            Population::Free => 0,
-                        });
-                        units.len() - 1
-                    }
-                };
+                let next = units.len();
+                let k = *units.entry(name).or_insert_with(|| {
+                    stratum.push(match population {
+                        Population::Planned => set_index,
+                        Population::Free => 0,
+                    });
+                    next
+                });
                 cl.push(k);
             }
             s.sorted.push(
