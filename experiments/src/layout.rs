@@ -212,6 +212,18 @@ impl Layout {
         self.warehouse(condition).join(format!("{name}.csv"))
     }
 
+    /// The tracks of landmark set `name` of `condition` (`landmark,image`, the views that
+    /// matched each landmark; `fif_colmap::write_tracks_csv`), exported beside the set.
+    pub fn landmark_tracks(&self, condition: &str, name: &str) -> PathBuf {
+        self.warehouse(condition).join(format!("{name}-tracks.csv"))
+    }
+
+    /// The mapping survey's camera poses of `condition` (`T_wc` rows, the tracks' image
+    /// indices), exported by `map_warehouse`.
+    pub fn mapping_views(&self, condition: &str) -> PathBuf {
+        self.warehouse(condition).join("mapping-views.csv")
+    }
+
     /// The files a planning run's result depends on (its landmark set): its resume inputs.
     pub fn run_inputs(&self, key: &RunKey) -> Vec<PathBuf> {
         vec![self.landmark_set(&key.condition, &key.landmarks)]

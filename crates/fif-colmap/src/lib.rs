@@ -24,6 +24,7 @@
 pub mod error;
 pub mod landmarks;
 pub mod mapping;
+pub mod matchability;
 pub mod python;
 pub mod register;
 
@@ -33,8 +34,11 @@ use fif_core::{PinholeCamera, Pose, Vector3};
 use fif_scene::Scene;
 
 pub use error::{ColmapError, Result};
-pub use landmarks::{ColmapLandmark, LandmarkFilter, write_landmarks_csv};
+pub use landmarks::{
+    ColmapLandmark, LandmarkFilter, read_tracks_csv, write_landmarks_csv, write_tracks_csv,
+};
 pub use mapping::{MappingConfig, SfmModel, exploration_poses, map_from_known_poses};
+pub use matchability::{FitGrid, Matchability, MatchabilityFit, TrackCones, TrackFeatures, learn};
 pub use python::{Bridge, PythonEnv};
 pub use register::{
     Matcher, Registration, RegistrationOptions, Rejection, localize_views, pose_error,

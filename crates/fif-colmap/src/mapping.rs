@@ -18,8 +18,9 @@ use crate::{cam_from_world_rows, content_key, render_views};
 /// Changes whenever the bridge maps differently for the same inputs (part of the cache key): 2 =
 /// reseeded, every stage on `threads` threads, the observation bank `tracks.npz` written; 3 =
 /// per-point reprojection error and triangulation angle in `model.npz` and `tracks.npz` (what
-/// [`crate::RegistrationOptions::landmark_filter`] reads).
-const MAPPING_VERSION: &str = "fif-colmap-mapping-3";
+/// [`crate::RegistrationOptions::landmark_filter`] reads); 4 = each landmark's track images kept
+/// in `model.json` ([`ColmapLandmark::images`], for [`crate::matchability`]).
+const MAPPING_VERSION: &str = "fif-colmap-mapping-4";
 
 /// How mapping views are chosen and matched.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -202,6 +203,7 @@ struct RawLandmark {
     track_length: usize,
     max_angle_deg: f64,
     view_dir: [f64; 3],
+    images: Vec<u32>,
 }
 
 #[derive(Deserialize)]
@@ -294,6 +296,7 @@ pub fn map_from_known_poses(
             track_length: l.track_length,
             reprojection_error_px: l.reprojection_error_px,
             max_angle_deg: l.max_angle_deg,
+            images: l.images,
         })
         .collect();
     let model = SfmModel {

@@ -20,7 +20,8 @@ pub struct MapWarehouse;
 
 impl Experiment for MapWarehouse {
     const NAME: &'static str = "map_warehouse";
-    const REVISION: u32 = 1;
+    /// 2: the landmark sets' tracks and the survey's poses are exported too.
+    const REVISION: u32 = 2;
     const CASE_LISTS: &'static [&'static str] = &["conditions"];
     const PARALLEL: bool = false;
     type Config = Config;

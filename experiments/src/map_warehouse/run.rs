@@ -1,6 +1,8 @@
 //! Mapping one scene condition: its survey rendered with known poses, mapped by COLMAP
 //! (SIFT, spatial pair matching, triangulation from the known poses), and the landmark sets
-//! written where the planners read them ([`crate::layout::Layout::landmark_set`]).
+//! written where the planners read them ([`crate::layout::Layout::landmark_set`]), with their
+//! tracks and the survey's poses ([`crate::layout::Layout::landmark_tracks`],
+//! [`crate::layout::Layout::mapping_views`]) for the matchability learned from them.
 
 use fif_colmap::{SfmModel, exploration_poses, map_from_known_poses};
 use fif_core::{PinholeCamera, Pose};
@@ -76,12 +78,27 @@ pub fn run(cond_name: &str, config: &Config, layout: &Layout) -> Result<Vec<Row>
     .map_err(err)?;
     let dir = layout.warehouse(cond_name);
     std::fs::create_dir_all(&dir).map_err(|e| err(format!("{}: {e}", dir.display())))?;
+    if model.landmarks.iter().any(|l| l.images.is_empty()) {
+        return Err(err(format!(
+            "{}: a landmark without its track's images (a model mapped before they were kept)",
+            model.dir.display()
+        )));
+    }
+    let views = layout.mapping_views(cond_name);
+    fif_sim::write_poses(&views, &poses).map_err(err)?;
     let mut rows = Vec::new();
     for (f, name) in filters.iter().zip(&config.filters) {
         let set = f.apply(&model.landmarks);
         let path = layout.landmark_set(cond_name, name);
         fif_colmap::write_landmarks_csv(&path, &set).map_err(err)?;
-        println!("  {name}: {} landmarks -> {}", set.len(), path.display());
+        let tracks = layout.landmark_tracks(cond_name, name);
+        fif_colmap::write_tracks_csv(&tracks, &set).map_err(err)?;
+        println!(
+            "  {name}: {} landmarks -> {} (tracks {})",
+            set.len(),
+            path.display(),
+            tracks.display()
+        );
         rows.push(row(cond_name, name, set.len(), &model));
     }
     rows.push(row(cond_name, "all", model.landmarks.len(), &model));
