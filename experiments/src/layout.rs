@@ -224,9 +224,15 @@ impl Layout {
         self.warehouse(condition).join("mapping-views.csv")
     }
 
-    /// The files a planning run's result depends on (its landmark set): its resume inputs.
+    /// The files a planning run's result depends on (its landmark set, and for a map that
+    /// selects by the tracks their files): its resume inputs.
     pub fn run_inputs(&self, key: &RunKey) -> Vec<PathBuf> {
-        vec![self.landmark_set(&key.condition, &key.landmarks)]
+        let mut v = vec![self.landmark_set(&key.condition, &key.landmarks)];
+        if key.map.uses_tracks() {
+            v.push(self.landmark_tracks(&key.condition, &key.landmarks));
+            v.push(self.mapping_views(&key.condition));
+        }
+        v
     }
 
     /// Where `map_warehouse` names the cached COLMAP model of `condition`.

@@ -11,14 +11,16 @@
 
 use std::path::{Path, PathBuf};
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
+
+use fif_colmap::Matchability;
 
 use fif_core::field::BuildOptions;
 use fif_core::threshold::information_threshold;
 use fif_core::visibility::QuadraticVisibility;
 use fif_core::{
     DirectMap, DistanceRange, FactorKind, Field, GpVisibility, LandmarkSelector, Lattice, Metric,
-    PinholeCamera, Point3, PointCloudMap, Vector3, ViewCone, VisibilityModel,
+    PinholeCamera, Point3, PointCloudMap, Pose, Vector3, ViewCone, VisibilityModel,
 };
 use fif_plan::objective::{InformationObjective, ObjectiveMap};
 use fif_scene::{Condition, LineOfSight, Scene};
@@ -35,6 +37,10 @@ pub enum MapVariant {
     /// The GP field (`gp_samples` of [`MapBuildSpec`]), information field for `det`, trace
     /// field for `trace`.
     Gp(Metric),
+    /// The GP field built with the matchability learned from the SfM tracks
+    /// ([`fif_colmap::matchability`]) as its landmark selection, in place of the view cone about
+    /// the average direction (ours, beyond the paper; issue 28).
+    GpTracks(Metric),
     /// The quadratic field with `v(alpha) = v_alpha`.
     Quad {
         /// `v(alpha)` (0.5 or 0.8 in the paper).
@@ -64,6 +70,7 @@ impl MapVariant {
             MapVariant::NoInfo => "No Info".into(),
             MapVariant::PointCloud(m) => format!("PC-{}", m.name()),
             MapVariant::Gp(m) => format!("GP-{}", m.name()),
+            MapVariant::GpTracks(m) => format!("GP-{}-tracks", m.name()),
             MapVariant::Quad { v_alpha, metric } => format!("Quad-{}-{v_alpha}", metric.name()),
         }
     }
@@ -115,6 +122,7 @@ impl MapVariant {
         match (parts[0], parts.get(2)) {
             ("PC", None) => Ok(MapVariant::PointCloud(metric)),
             ("GP", None) => Ok(MapVariant::Gp(metric)),
+            ("GP", Some(&"tracks")) => Ok(MapVariant::GpTracks(metric)),
             ("Quad", Some(v)) => {
                 let v_alpha: f64 = v.parse().map_err(|_| bad("v_alpha is not a number"))?;
                 if !v_alpha.is_finite() {
@@ -135,10 +143,16 @@ impl MapVariant {
     pub fn metric(&self) -> Option<Metric> {
         match *self {
             MapVariant::NoInfo => None,
-            MapVariant::PointCloud(m) | MapVariant::Gp(m) | MapVariant::Quad { metric: m, .. } => {
-                Some(m)
-            }
+            MapVariant::PointCloud(m)
+            | MapVariant::Gp(m)
+            | MapVariant::GpTracks(m)
+            | MapVariant::Quad { metric: m, .. } => Some(m),
         }
+    }
+
+    /// Whether its field selects landmarks by the tracks' matchability.
+    pub fn uses_tracks(&self) -> bool {
+        matches!(self, MapVariant::GpTracks(_))
     }
 }
 
@@ -168,6 +182,74 @@ pub struct PlanningWorld {
     pub name: String,
     /// Whether the landmarks are a [`PlanningWorld::stand_in`] set, not COLMAP's.
     pub stand_in: bool,
+    /// The SfM tracks of the landmarks with the mapping views, when exported
+    /// ([`PlanningWorld::with_tracks`]).
+    pub tracks: Option<Arc<WorldTracks>>,
+}
+
+/// The SfM tracks of a world's landmarks and the matchability learned from them on first use.
+#[derive(Debug)]
+pub struct WorldTracks {
+    /// Per landmark, the mapping views that matched it.
+    pub tracks: Vec<Vec<u32>>,
+    /// The mapping views' `T_wc` poses.
+    pub views: Vec<Pose>,
+    learned: OnceLock<Result<Arc<Matchability>, String>>,
+}
+
+impl PlanningWorld {
+    /// The world with the tracks of `tracks` (`landmark,image` rows) over the mapping views of
+    /// `views` (a pose CSV). Errors name the file and what does not fit.
+    pub fn with_tracks(mut self, tracks: &Path, views: &Path) -> Result<Self, String> {
+        let t =
+            fif_colmap::read_tracks_csv(tracks, self.landmarks.len()).map_err(|e| e.to_string())?;
+        let v = fif_sim::read_poses(views).map_err(|e| e.to_string())?;
+        if let Some((l, i)) = t
+            .iter()
+            .enumerate()
+            .find_map(|(l, tr)| tr.iter().find(|&&i| i as usize >= v.len()).map(|i| (l, i)))
+        {
+            return Err(format!(
+                "{}: landmark {l} is matched in view {i}, beyond the {} views of {}",
+                tracks.display(),
+                v.len(),
+                views.display()
+            ));
+        }
+        self.tracks = Some(Arc::new(WorldTracks {
+            tracks: t,
+            views: v,
+            learned: OnceLock::new(),
+        }));
+        Ok(self)
+    }
+
+    /// The matchability of the world's landmarks, learned once from the tracks on the mapping
+    /// views (the default camera, line of sight in the scene, [`fif_colmap::FitGrid::default`]).
+    pub fn matchability(&self) -> Result<Arc<Matchability>, String> {
+        let t = self.tracks.as_ref().ok_or_else(|| {
+            format!(
+                "landmark set '{}' ({}): no tracks (run `just map-warehouse`, which exports them)",
+                self.name,
+                self.condition.name()
+            )
+        })?;
+        t.learned
+            .get_or_init(|| {
+                let los = LineOfSight::new(&self.scene);
+                fif_colmap::learn(
+                    &self.landmarks,
+                    &t.tracks,
+                    &t.views,
+                    &PinholeCamera::default(),
+                    |c, l| los.visible(c, l),
+                    &fif_colmap::FitGrid::default(),
+                )
+                .map(Arc::new)
+                .map_err(|e| format!("landmark set '{}': matchability: {e}", self.name))
+            })
+            .clone()
+    }
 }
 
 impl PlanningWorld {
@@ -188,6 +270,7 @@ impl PlanningWorld {
             views,
             name: name.into(),
             stand_in: false,
+            tracks: None,
         })
     }
 
@@ -271,6 +354,7 @@ impl PlanningWorld {
             views,
             name: "stand-in".into(),
             stand_in: true,
+            tracks: None,
         }
     }
 }
@@ -332,8 +416,17 @@ impl Default for MapBuildSpec {
 #[derive(Debug, Clone)]
 pub struct WarehouseSelector {
     scene: Arc<Scene>,
-    cone: ViewCone,
+    cone: Cone,
     range: DistanceRange,
+}
+
+/// The direction test of a [`WarehouseSelector`].
+#[derive(Debug, Clone)]
+enum Cone {
+    /// The paper's: within the view cone about the landmark's average view direction.
+    Average(ViewCone),
+    /// Within the learned width of a direction from which the landmark was matched.
+    Tracks(Arc<Matchability>),
 }
 
 impl WarehouseSelector {
@@ -341,14 +434,44 @@ impl WarehouseSelector {
     pub fn new(world: &PlanningWorld, spec: &MapBuildSpec) -> Self {
         Self {
             scene: world.scene.clone(),
-            cone: ViewCone {
+            cone: Cone::Average(ViewCone {
                 directions: world.views.clone(),
                 max_angle: spec.view_cone_deg.to_radians(),
-            },
+            }),
             range: DistanceRange {
                 min: spec.distance.0,
                 max: spec.distance.1,
             },
+        }
+    }
+
+    /// The same distance range and line of sight with the world's learned matchability in
+    /// place of the view cone ([`PlanningWorld::matchability`]).
+    pub fn with_tracks(world: &PlanningWorld, spec: &MapBuildSpec) -> Result<Self, String> {
+        Ok(Self {
+            cone: Cone::Tracks(world.matchability()?),
+            ..Self::new(world, spec)
+        })
+    }
+
+    /// The selection `variant`'s field and point cloud use.
+    pub fn for_variant(
+        world: &PlanningWorld,
+        spec: &MapBuildSpec,
+        variant: &MapVariant,
+    ) -> Result<Self, String> {
+        if variant.uses_tracks() {
+            Self::with_tracks(world, spec)
+        } else {
+            Ok(Self::new(world, spec))
+        }
+    }
+
+    /// The learned matchability's content key (empty for the view cone).
+    fn tracks_key(&self) -> String {
+        match &self.cone {
+            Cone::Average(_) => String::new(),
+            Cone::Tracks(m) => m.cones.key(),
         }
     }
 }
@@ -356,14 +479,21 @@ impl WarehouseSelector {
 impl LandmarkSelector for WarehouseSelector {
     fn admits(&self, position: &Vector3, index: usize, landmark: &Point3) -> bool {
         self.range.admits(position, index, landmark)
-            && self.cone.admits(position, index, landmark)
+            && match &self.cone {
+                Cone::Average(c) => c.admits(position, index, landmark),
+                Cone::Tracks(m) => m.admits(position, index, landmark),
+            }
             && LineOfSight::new(&self.scene).visible(position, landmark)
     }
     fn describe(&self) -> String {
+        let cone = match &self.cone {
+            Cone::Average(c) => c.describe(),
+            Cone::Tracks(m) => m.describe(),
+        };
         format!(
             "{} & {} & {}",
             self.range.describe(),
-            self.cone.describe(),
+            cone,
             LineOfSight::new(&self.scene).describe()
         )
     }
@@ -415,7 +545,7 @@ pub fn variant_model(
     let camera = PinholeCamera::default();
     match *variant {
         MapVariant::NoInfo | MapVariant::PointCloud(_) => Ok(None),
-        MapVariant::Gp(_) => GpVisibility::shipped(spec.gp_samples)
+        MapVariant::Gp(_) | MapVariant::GpTracks(_) => GpVisibility::shipped(spec.gp_samples)
             .map(|g| Some(g.into()))
             .map_err(|e| format!("GP-{}: {e}", spec.gp_samples)),
         MapVariant::Quad { v_alpha, .. } => QuadraticVisibility::new(camera.half_hfov(), v_alpha)
@@ -561,6 +691,8 @@ struct FieldSource<'a> {
     lattice: Lattice,
     selector: WarehouseSelector,
     selection: Option<LatticeSelection>,
+    /// The tracks' selection and its lattice bits, made for the first tracks variant.
+    tracks: Option<(WarehouseSelector, Option<LatticeSelection>)>,
     world_hash: String,
     spec_json: String,
 }
@@ -584,6 +716,7 @@ impl<'a> FieldSource<'a> {
             lattice,
             selector: WarehouseSelector::new(world, spec),
             selection: None,
+            tracks: None,
             world_hash: world_hash(world),
             spec_json,
         })
@@ -592,10 +725,15 @@ impl<'a> FieldSource<'a> {
     /// The cache file of `variant`'s field (the file format version is part of the key: a cache
     /// written by an older build is rebuilt, not refused).
     fn cache_path(&self, variant: &MapVariant, kind: FactorKind) -> Option<PathBuf> {
+        let tracks = match (&self.tracks, variant.uses_tracks()) {
+            (Some((sel, _)), true) => sel.tracks_key(),
+            _ => String::new(),
+        };
         let key = content_hash(&[
             self.world_hash.as_bytes(),
             self.spec_json.as_bytes(),
             model_key(variant, self.spec).as_bytes(),
+            tracks.as_bytes(),
             format!("{kind:?}").as_bytes(),
             &fif_core::io::FIELD_FILE_VERSION.to_le_bytes(),
         ]);
@@ -613,14 +751,34 @@ impl<'a> FieldSource<'a> {
     ) -> Result<Field, String> {
         let label = variant.label();
         let kind = factor_kind(variant.metric().unwrap_or(Metric::Det));
+        if variant.uses_tracks() && self.tracks.is_none() {
+            let sel = WarehouseSelector::with_tracks(self.world, self.spec)?;
+            if let Ok(m) = self.world.matchability() {
+                progress(&format!(
+                    "matchability learned from the tracks: width {} deg, distance factor {}, \
+                     J {:.3} (TPR {:.3}, FPR {:.3}; {} matched / {} unmatched pairs)",
+                    m.fit.width_deg,
+                    m.fit.scale,
+                    m.fit.youden_j,
+                    m.fit.tpr,
+                    m.fit.fpr,
+                    m.fit.positives,
+                    m.fit.negatives
+                ));
+            }
+            self.tracks = Some((sel, None));
+        }
         let cached = self.cache_path(variant, kind);
         if let Some(p) = cached.as_ref().filter(|p| p.exists()) {
             progress(&format!("{label}: field from cache {}", p.display()));
             return Field::load(p).map_err(|e| format!("{label}: {e}"));
         }
         let (lattice, landmarks) = (&self.lattice, &self.world.landmarks);
-        let selector = &self.selector;
-        let sel = self.selection.get_or_insert_with(|| {
+        let (selector, selection) = match (variant.uses_tracks(), &mut self.tracks) {
+            (true, Some((sel, bits))) => (&*sel, bits),
+            _ => (&self.selector, &mut self.selection),
+        };
+        let sel = selection.get_or_insert_with(|| {
             progress(&format!(
                 "selection at {} lattice points x {} landmarks",
                 lattice.len(),
@@ -656,6 +814,7 @@ impl<'a> FieldSource<'a> {
 fn model_key(variant: &MapVariant, spec: &MapBuildSpec) -> String {
     match variant {
         MapVariant::Gp(_) => format!("gp:{}", spec.gp_samples),
+        MapVariant::GpTracks(_) => format!("gp:{}:tracks", spec.gp_samples),
         MapVariant::Quad { v_alpha, .. } => format!("quad:{v_alpha}"),
         _ => String::new(),
     }
@@ -671,12 +830,53 @@ mod tests {
             let v = MapVariant::parse(l).unwrap();
             assert_eq!(v.label(), l);
         }
+        let t = MapVariant::parse("GP-det-tracks").unwrap();
+        assert_eq!(t, MapVariant::GpTracks(Metric::Det));
+        assert_eq!(
+            (t.label(), t.slug()),
+            ("GP-det-tracks".into(), "gp-det-tracks".into())
+        );
+        assert_eq!(MapVariant::from_slug("gp-det-tracks"), Ok(t));
+        assert!(t.uses_tracks() && !MapVariant::Gp(Metric::Det).uses_tracks());
+        assert!(MapVariant::parse("PC-det-tracks").is_err());
         assert!(MapVariant::parse("PC-mineig").is_err());
         assert!(MapVariant::parse("Quad-det-x").is_err());
         assert_eq!(
             MapVariant::parse("Quad-trace-0.8").unwrap().slug(),
             "quad-trace-0.8"
         );
+    }
+
+    #[test]
+    fn a_world_reads_its_tracks_and_refuses_a_view_it_does_not_have() {
+        let dir = std::env::temp_dir().join(format!("fif-world-tracks-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let world = PlanningWorld::stand_in(Condition::Dense, 3, 20, 1);
+        let views = dir.join("mapping-views.csv");
+        let poses: Vec<Pose> = (0..4)
+            .map(|i| Pose::from_translation(Vector3::new(10.0 + i as f64, 20.0, 2.0)))
+            .collect();
+        fif_sim::write_poses(&views, &poses).unwrap();
+        let tracks = dir.join("set-tracks.csv");
+        std::fs::write(&tracks, "landmark,image\n0,1\n0,3\n5,2\n").unwrap();
+        let w = world.clone().with_tracks(&tracks, &views).expect("reads");
+        let t = w.tracks.as_ref().expect("has tracks");
+        assert_eq!(
+            (t.tracks[0].clone(), t.tracks[5].clone()),
+            (vec![1, 3], vec![2])
+        );
+        assert_eq!(t.views.len(), 4);
+        std::fs::write(&tracks, "landmark,image\n0,4\n").unwrap();
+        let e = world.clone().with_tracks(&tracks, &views).unwrap_err();
+        assert!(e.contains("view 4") && e.contains("set-tracks.csv"), "{e}");
+        // No tracks: the tracks selection names the set and what to run.
+        let spec = MapBuildSpec::default();
+        let e = WarehouseSelector::with_tracks(&world, &spec).unwrap_err();
+        assert!(
+            e.contains("no tracks") && e.contains("map-warehouse"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

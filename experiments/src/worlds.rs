@@ -114,7 +114,9 @@ impl Worlds {
             .map_err(HarnessError::Experiment)
     }
 
-    fn make(&self, cond: &str, landmarks: &str) -> std::result::Result<Arc<WorldMaps>, String> {
+    /// The world of `(condition, landmarks)` without its maps: the landmark set (or the stand-in
+    /// set the source allows), with its tracks when `map_warehouse` exported them.
+    pub fn world(&self, cond: &str, landmarks: &str) -> std::result::Result<PlanningWorld, String> {
         let s = &self.source;
         let world = PlanningWorld::load_or_stand_in(
             condition(cond)?,
@@ -124,6 +126,20 @@ impl Worlds {
             s.allow_stand_in
                 .then_some((s.stand_in_landmarks, s.stand_in_seed)),
         )?;
+        let (tracks, views) = (
+            self.layout.landmark_tracks(cond, landmarks),
+            self.layout.mapping_views(cond),
+        );
+        let world = if !world.stand_in && tracks.exists() && views.exists() {
+            world.with_tracks(&tracks, &views)?
+        } else {
+            world
+        };
+        Ok(world)
+    }
+
+    fn make(&self, cond: &str, landmarks: &str) -> std::result::Result<Arc<WorldMaps>, String> {
+        let world = self.world(cond, landmarks)?;
         let spec = MapBuildSpec {
             cache_dir: Some(self.layout.cache("fields")),
             ..self

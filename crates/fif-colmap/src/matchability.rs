@@ -60,6 +60,17 @@ fn invalid(what: &str, value: impl std::fmt::Display, why: &str) -> ColmapError 
     }
 }
 
+/// A width in (0, pi] radians and a factor of at least 1.
+fn check_width_scale(width: f64, scale: f64) -> Result<()> {
+    if !(width > 0.0 && width <= std::f64::consts::PI) {
+        return Err(invalid("width", width, "must be in (0, pi] radians"));
+    }
+    if scale.is_nan() || scale < 1.0 {
+        return Err(invalid("scale", scale, "must be at least 1"));
+    }
+    Ok(())
+}
+
 impl TrackCones {
     /// The cones of `landmarks` whose tracks are `tracks[l]` (indices into `views`, the mapping
     /// views' `T_wc` poses). Errors name the landmark or view that does not fit.
@@ -77,12 +88,7 @@ impl TrackCones {
                 &format!("need one track per landmark ({})", landmarks.len()),
             ));
         }
-        if !(width > 0.0 && width <= std::f64::consts::PI) {
-            return Err(invalid("width", width, "must be in (0, pi] radians"));
-        }
-        if !(scale >= 1.0) {
-            return Err(invalid("scale", scale, "must be at least 1"));
-        }
+        check_width_scale(width, scale)?;
         let mut observations = Vec::with_capacity(landmarks.len());
         for (l, (p, track)) in landmarks.iter().zip(tracks).enumerate() {
             let mut obs = Vec::with_capacity(track.len());
@@ -120,12 +126,7 @@ impl TrackCones {
 
     /// The same tracks with another width and scale.
     pub fn with(&self, width: f64, scale: f64) -> Result<Self> {
-        if !(width > 0.0 && width <= std::f64::consts::PI) {
-            return Err(invalid("width", width, "must be in (0, pi] radians"));
-        }
-        if !(scale >= 1.0) {
-            return Err(invalid("scale", scale, "must be at least 1"));
-        }
+        check_width_scale(width, scale)?;
         Ok(Self {
             observations: self.observations.clone(),
             width,
@@ -161,7 +162,7 @@ impl TrackCones {
         };
         let d = position - landmark.coords;
         let n = d.norm();
-        if !(n > 0.0) {
+        if n.is_nan() || n <= 0.0 {
             return none;
         }
         let u = d / n;
@@ -242,7 +243,7 @@ impl FitGrid {
         }
         if self.scales.is_empty()
             || !ascending(&self.scales)
-            || self.scales.iter().any(|s| !(*s >= 1.0))
+            || self.scales.iter().any(|s| s.is_nan() || *s < 1.0)
         {
             return Err(invalid(
                 "scales",

@@ -35,6 +35,7 @@ impl ExplorationSelector {
             views: views.to_vec(),
             name: "exploration".into(),
             stand_in: true,
+            tracks: None,
         };
         let spec = MapBuildSpec {
             view_cone_deg: cone_deg,

@@ -32,6 +32,17 @@ pub struct Rules {
     pub seed: u64,
 }
 
+/// The matchability learned from the SfM tracks (issue 28 item 3): a field built with it as the
+/// landmark selection, compared with the same field built with the view cone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tracks {
+    /// The tracks variant (`GP-det-tracks`).
+    pub map: String,
+    /// The variant of `maps` it is compared with (`GP-det`).
+    pub against: String,
+}
+
 /// The config.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -52,6 +63,9 @@ pub struct Config {
     pub free: Free,
     /// The claims' rules.
     pub rules: Rules,
+    /// The tracks' matchability and its comparison (claim C4); none: not evaluated.
+    #[serde(default)]
+    pub tracks: Option<Tracks>,
 }
 
 impl Config {
@@ -73,10 +87,40 @@ impl Config {
         Ok(vs)
     }
 
+    /// The tracks variant and the variant it is compared with, checked (None without `tracks`).
+    pub fn tracks_pair(&self) -> Result<Option<(MapVariant, MapVariant)>> {
+        let Some(t) = &self.tracks else {
+            return Ok(None);
+        };
+        let bad = |why: String| Err(HarnessError::Experiment(why));
+        let map = MapVariant::parse(&t.map).map_err(HarnessError::Experiment)?;
+        let against = MapVariant::parse(&t.against).map_err(HarnessError::Experiment)?;
+        if !map.uses_tracks() || super::predictor::Predictor::Map(map).column().is_none() {
+            return bad(format!(
+                "tracks.map: '{}' is not a tracks variant with a column (GP-det-tracks is)",
+                t.map
+            ));
+        }
+        if !self.variants()?.contains(&against) {
+            return bad(format!("tracks.against: '{}' is not among maps", t.against));
+        }
+        Ok(Some((map, against)))
+    }
+
+    /// Every map evaluated: `maps`, then the tracks variant.
+    pub fn all_maps(&self) -> Result<Vec<MapVariant>> {
+        let mut v = self.variants()?;
+        if let Some((t, _)) = self.tracks_pair()? {
+            v.push(t);
+        }
+        Ok(v)
+    }
+
     /// What serde cannot check.
     pub fn check(&self) -> Result<()> {
         let bad = |why: String| Err(HarnessError::Experiment(why));
         self.variants()?;
+        self.tracks_pair()?;
         if self.conditions.is_empty() || self.landmark_sets.is_empty() {
             return bad("conditions and landmark_sets must not be empty".into());
         }

@@ -4,12 +4,16 @@
 //! view of both planners (plan_eval's `views`) and an even sample of free space per condition
 //! (rendered and registered the same way) get, at the view's camera pose, each map's metric on
 //! the planners' scale and two landmark counts; the ROC AUC of each for registration success,
-//! the threshold's confusion with the outcome, and three claims decided by the rules in
-//! `experiments/config/predictive.toml` (written before the run).
+//! the threshold's confusion with the outcome, and four claims decided by the rules in
+//! `experiments/config/predictive.toml` (written before the run). The fourth tests the
+//! matchability learned from the SfM tracks ([`fif_colmap::matchability`], issue 28 item 3):
+//! GP-det built with it as the landmark selection (`GP-det-tracks`) against GP-det with the view
+//! cone, and the landmark count it admits against the geometric selection's.
 //!
 //! Cases: per condition and landmark set, the planned views (one case) and the free sample in
 //! slices of `free.per_case` poses. Rows: one per view ([`Row`], committed in
-//! `case_rows.parquet`); tables `summary` (AUC per set and their mean), `claims`, `confusion`;
+//! `case_rows.parquet`); tables `summary` (AUC per set and their mean), `claims`, `confusion`,
+//! `matchability` (the width and factor learned per landmark set);
 //! the page's text `section.md`; figures `predictive_{roc,inliers}_<condition>_<population>`.
 
 mod analysis;
@@ -24,7 +28,7 @@ use std::collections::BTreeMap;
 
 pub use config::Config;
 pub use predictor::{Population, Predictor, Row};
-pub use run::{Case, Setup};
+pub use run::{Case, MatchabilityRow, Setup};
 
 use crate::harness::{Ctx, Experiment, Result, TableOut};
 use crate::layout::Layout;
@@ -40,7 +44,7 @@ fn thresholds(config: &Config, quick: bool) -> Result<BTreeMap<(String, String),
     let mut out = BTreeMap::new();
     for c in &config.conditions {
         let spec = inputs.rrt.build_for(c)?;
-        for v in config.variants()? {
+        for v in config.all_maps()? {
             let eps = crate::planning::threshold_for(&v, &spec)
                 .map_err(crate::harness::HarnessError::Experiment)?;
             out.insert((c.clone(), v.label()), eps);
@@ -51,7 +55,8 @@ fn thresholds(config: &Config, quick: bool) -> Result<BTreeMap<(String, String),
 
 impl Experiment for Predictive {
     const NAME: &'static str = "predictive";
-    const REVISION: u32 = 1;
+    /// 2: the tracks' matchability (GP-det-tracks, the tracks count, claim C4).
+    const REVISION: u32 = 2;
     const CASE_LISTS: &'static [&'static str] = &["conditions", "landmark_sets", "free.poses"];
     const PARALLEL: bool = false;
     type Config = Config;
@@ -103,11 +108,16 @@ impl Experiment for Predictive {
     fn tables(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
         let analysed = report::analyse(ctx.config, rows);
         let eps = thresholds(ctx.config, ctx.quick)?;
-        Ok(vec![
+        let mut out = vec![
             TableOut::of("summary", &report::auc_rows(ctx.config, &analysed))?,
             TableOut::of("claims", &report::claim_rows(ctx.config, &analysed))?,
             TableOut::of("confusion", &report::confusion_rows(ctx.config, rows, &eps))?,
-        ])
+        ];
+        if ctx.config.tracks.is_some() {
+            let fits = ctx.setup()?.matchability_rows(ctx.config)?;
+            out.push(TableOut::of("matchability", &fits)?);
+        }
+        Ok(out)
     }
 
     fn figures(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<()> {
@@ -117,11 +127,16 @@ impl Experiment for Predictive {
     fn documents(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<(String, String)>> {
         let analysed = report::analyse(ctx.config, rows);
         let eps = thresholds(ctx.config, ctx.quick)?;
+        let fits = match ctx.config.tracks {
+            Some(_) => ctx.setup()?.matchability_rows(ctx.config)?,
+            None => Vec::new(),
+        };
         let text = report::markdown(
             ctx.config,
             &report::auc_rows(ctx.config, &analysed),
             &report::claim_rows(ctx.config, &analysed),
             &report::confusion_rows(ctx.config, rows, &eps),
+            &fits,
         );
         Ok(vec![(SECTION_MD.to_string(), text)])
     }

@@ -16,6 +16,9 @@ pub enum Predictor {
     FovCount,
     /// Landmarks in the FoV that the maps' selection admits (view cone, distance, sight line).
     SelectedCount,
+    /// Landmarks in the FoV that the tracks' matchability admits (with the distance range and
+    /// the sight line).
+    TracksCount,
 }
 
 /// The two baselines, in the order tables list them (after the maps).
@@ -28,6 +31,7 @@ impl Predictor {
             Predictor::Map(v) => v.label(),
             Predictor::FovCount => "FoV count 1-3 m".into(),
             Predictor::SelectedCount => "selected count".into(),
+            Predictor::TracksCount => "tracks count".into(),
         }
     }
 
@@ -37,6 +41,8 @@ impl Predictor {
         Some(match *self {
             Predictor::FovCount => FovCount,
             Predictor::SelectedCount => SelectedCount,
+            Predictor::TracksCount => TracksCount,
+            Predictor::Map(MapVariant::GpTracks(Metric::Det)) => GpDetTracks,
             Predictor::Map(MapVariant::PointCloud(Metric::Det)) => PcDet,
             Predictor::Map(MapVariant::PointCloud(Metric::Trace)) => PcTrace,
             Predictor::Map(MapVariant::Gp(Metric::Det)) => GpDet,
@@ -90,6 +96,10 @@ pub enum Column {
     FovCount,
     /// `selected_count`.
     SelectedCount,
+    /// `gp_det_tracks`.
+    GpDetTracks,
+    /// `tracks_count`.
+    TracksCount,
 }
 
 /// Which views a row belongs to.
@@ -166,6 +176,10 @@ pub struct Row {
     pub fov_count: u64,
     /// Landmarks in the FoV admitted by the selection.
     pub selected_count: u64,
+    /// GP-det-tracks (NaN without tracks).
+    pub gp_det_tracks: f64,
+    /// Landmarks in the FoV admitted by the tracks' matchability (0 without tracks).
+    pub tracks_count: u64,
 }
 
 impl Row {
@@ -182,6 +196,8 @@ impl Row {
             Column::QuadTrace08 => self.quad_trace_08,
             Column::FovCount => self.fov_count as f64,
             Column::SelectedCount => self.selected_count as f64,
+            Column::GpDetTracks => self.gp_det_tracks,
+            Column::TracksCount => self.tracks_count as f64,
         }
     }
 
@@ -198,6 +214,8 @@ impl Row {
             Column::QuadTrace08 => self.quad_trace_08 = v,
             Column::FovCount => self.fov_count = v as u64,
             Column::SelectedCount => self.selected_count = v as u64,
+            Column::GpDetTracks => self.gp_det_tracks = v,
+            Column::TracksCount => self.tracks_count = v as u64,
         }
     }
 }

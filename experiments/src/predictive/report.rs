@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::analysis::{ClaimRow, Draws, Estimate, Sample, combine, verdict_above_zero};
 use super::config::Config;
 use super::predictor::{BASELINES, Population, Predictor, Row};
+use super::run::MatchabilityRow;
 use crate::planning::MapVariant;
 
 /// One predictor's AUC in one landmark set (or their mean, `landmarks` = `mean`).
@@ -72,12 +73,15 @@ pub struct ConfusionRow {
 /// The predictors of `config`: its maps, then the baselines.
 pub fn predictors(config: &Config) -> Vec<Predictor> {
     let mut p: Vec<Predictor> = config
-        .variants()
+        .all_maps()
         .unwrap_or_default()
         .into_iter()
         .map(Predictor::Map)
         .collect();
     p.extend(BASELINES);
+    if config.tracks.is_some() {
+        p.push(Predictor::TracksCount);
+    }
     p
 }
 
@@ -167,7 +171,7 @@ pub fn confusion_rows(
     for c in &config.conditions {
         for pop in Population::ALL {
             for set in &config.landmark_sets {
-                for v in config.variants().unwrap_or_default() {
+                for v in config.all_maps().unwrap_or_default() {
                     let Some(col) = Predictor::Map(v).column() else {
                         continue;
                     };
@@ -372,14 +376,74 @@ fn claims_of(config: &Config, a: &Analysed) -> Vec<ClaimRow> {
         level,
         verdict_above_zero(&c3),
     ));
+    if let Ok(Some((tracks, against))) = config.tracks_pair() {
+        out.extend(c4(a, level, tracks, against, &claim));
+    }
     out
+}
+
+/// A claim row of one condition and population (see [`claims_of`]).
+type ClaimOf<'a> = dyn Fn(&str, String, bool, Estimate, f64, &str) -> ClaimRow + 'a;
+
+/// C4, the tracks' matchability predicts better than the view cone: AUC(tracks variant) -
+/// AUC(`against`) above 0; beside it, the same for the two landmark counts.
+fn c4(
+    a: &Analysed,
+    level: f64,
+    tracks: MapVariant,
+    against: MapVariant,
+    claim: &ClaimOf<'_>,
+) -> Vec<ClaimRow> {
+    let (s, k) = (&a.sample, a.sample.sets.len());
+    let diff = |x: Option<usize>, y: Option<usize>| match (x, y) {
+        (Some(x), Some(y)) => a
+            .draws
+            .estimate(level, &|f| mean_over(k, |i| f(i, x) - f(i, y))),
+        _ => Estimate {
+            value: f64::NAN,
+            lo: f64::NAN,
+            hi: f64::NAN,
+        },
+    };
+    let e = diff(
+        index(s, Predictor::Map(tracks)),
+        index(s, Predictor::Map(against)),
+    );
+    let counts = diff(
+        index(s, Predictor::TracksCount),
+        index(s, Predictor::SelectedCount),
+    );
+    vec![
+        claim(
+            "C4",
+            format!("AUC {} - AUC {}", tracks.label(), against.label()),
+            true,
+            e,
+            level,
+            verdict_above_zero(&e),
+        ),
+        claim(
+            "C4",
+            "AUC tracks count - AUC selected count".into(),
+            false,
+            counts,
+            level,
+            "",
+        ),
+    ]
+}
+
+/// The claims `config` decides: C1-C3, and C4 with the tracks.
+pub fn claim_ids(config: &Config) -> Vec<(&'static str, &'static str)> {
+    let n = if config.tracks.is_some() { 4 } else { 3 };
+    CLAIMS[..n].to_vec()
 }
 
 /// The `claims` table: each population's rows, then each condition's verdict (`both`).
 pub fn claim_rows(config: &Config, analysed: &[Analysed]) -> Vec<ClaimRow> {
     let mut out: Vec<ClaimRow> = analysed.iter().flat_map(|a| claims_of(config, a)).collect();
     for c in &config.conditions {
-        for id in ["C1", "C2", "C3"] {
+        for (id, _) in claim_ids(config) {
             let verdicts: Vec<&str> = Population::ALL
                 .iter()
                 .map(|p| {
@@ -412,13 +476,17 @@ pub fn claim_rows(config: &Config, analysed: &[Analysed]) -> Vec<ClaimRow> {
 }
 
 /// The claims' wording.
-pub const CLAIMS: [(&str, &str); 3] = [
+pub const CLAIMS: [(&str, &str); 4] = [
     (
         "C1",
         "the FIF's metric predicts registration better than chance (every field variant)",
     ),
     ("C2", "GP-det predicts at least as well as PC-det"),
     ("C3", "the determinant predicts better than the trace"),
+    (
+        "C4",
+        "matchability learned from the tracks predicts better than the view cone",
+    ),
 ];
 
 fn interval(r: &ClaimRow) -> String {
@@ -429,12 +497,47 @@ fn interval(r: &ClaimRow) -> String {
     }
 }
 
+/// The learned matchability's paragraph and table.
+fn matchability_text(config: &Config, fits: &[MatchabilityRow]) -> String {
+    let map = config.tracks.as_ref().map_or("", |t| t.map.as_str());
+    let mut s = format!(
+        "Matchability learned from the SfM tracks (`fif_colmap::matchability`): a landmark is \
+         admitted from a camera position within the learned width of a direction from which a \
+         mapping view matched it, at a distance within the learned factor of its matched \
+         distances (with the distance range and the line of sight of the geometric selection). \
+         Width and factor maximise Youden's J over every (mapping view, landmark in its image with \
+         line of sight) pair, each pair's own view left out of the track. {map} is GP-det built \
+         with this selection; `tracks count` counts the landmarks it admits in the FoV.\n\n\
+         | condition | landmarks | mapping views | width | distance factor | J | TPR | FPR | matched / unmatched pairs |\n\
+         |---|---|---|---|---|---|---|---|---|\n"
+    );
+    for f in fits {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} deg | {} | {:.3} | {:.3} | {:.3} | {} / {} |",
+            f.condition,
+            f.landmarks,
+            f.views,
+            f.width_deg,
+            f.scale,
+            f.youden_j,
+            f.tpr,
+            f.fpr,
+            f.matched_pairs,
+            f.unmatched_pairs
+        );
+    }
+    s.push('\n');
+    s
+}
+
 /// The page's text, from the tables.
 pub fn markdown(
     config: &Config,
     aucs: &[AucRow],
     claims: &[ClaimRow],
     conf: &[ConfusionRow],
+    fits: &[MatchabilityRow],
 ) -> String {
     let mut s = String::new();
     s.push_str(
@@ -442,7 +545,7 @@ pub fn markdown(
          | condition | claim | planned views | free sample | verdict |\n|---|---|---|---|---|\n",
     );
     for c in &config.conditions {
-        for (id, text) in CLAIMS {
+        for (id, text) in claim_ids(config) {
             let cell = |pop: &str| {
                 claims
                     .iter()
@@ -504,7 +607,7 @@ pub fn markdown(
         }
         s.push('\n');
     }
-    s.push_str("\nThe rows beside the deciding ones (C1 per field variant at the Bonferroni level, C3 per family; they decide nothing):\n\n| condition | claim | term | planned views | free sample |\n|---|---|---|---|---|\n");
+    s.push_str("\nThe rows beside the deciding ones (C1 per field variant at the Bonferroni level, C3 per family, C4 for the landmark counts; they decide nothing):\n\n| condition | claim | term | planned views | free sample |\n|---|---|---|---|---|\n");
     for c in &config.conditions {
         let terms: Vec<(&str, &str)> = claims
             .iter()
@@ -534,6 +637,9 @@ pub fn markdown(
         }
     }
     s.push_str("\nThe AUC per landmark set: `results/predictive/summary.csv`.\n\n");
+    if !fits.is_empty() {
+        s.push_str(&matchability_text(config, fits));
+    }
     s.push_str("The threshold `metric >= eps_FIM` (RRT*'s, Sec. V-B) as a classifier, free sample (how often \"localizable\" registers; how often a refused view registers anyway):\n\n| condition | landmarks | map | admitted | registered of admitted | refused | registered of refused |\n|---|---|---|---|---|---|---|\n");
     for r in conf.iter().filter(|r| r.population == Population::Free) {
         let pct = |x: f64| {
@@ -609,6 +715,8 @@ mod tests {
                         quad_trace_08: 0.0,
                         fov_count: (10.0 * signal) as u64,
                         selected_count: 3,
+                        gp_det_tracks: signal,
+                        tracks_count: 3,
                     };
                     let mut rng2 = rand::rngs::StdRng::seed_from_u64(i as u64);
                     r.pc_trace = -0.5 * signal - rng2.random_range(0.0..1.0);
@@ -628,6 +736,29 @@ mod tests {
             .find(|r| r.population == pop && r.claim == id && r.decides)
             .map(|r| r.verdict.clone())
             .unwrap_or_default()
+    }
+
+    #[test]
+    fn c4_compares_the_tracks_variant_with_the_view_cone_on_the_same_views() {
+        let c = config();
+        let mut rows = rows(400);
+        // The same values: no better (the paired difference is 0 in every resample).
+        let claims = claim_rows(&c, &analyse(&c, &rows));
+        assert_eq!(verdict(&claims, "planned", "C4"), "not reproduced");
+        // GP-det blurred by noise: the tracks variant predicts better, in both populations.
+        let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+        for r in &mut rows {
+            r.gp_det += rng.random_range(0.0..2.0);
+        }
+        let claims = claim_rows(&c, &analyse(&c, &rows));
+        for pop in ["planned", "free", "both"] {
+            assert_eq!(verdict(&claims, pop, "C4"), "reproduced", "{pop}");
+        }
+        // Without [tracks] there is no C4.
+        let mut bare = c.clone();
+        bare.tracks = None;
+        let claims = claim_rows(&bare, &analyse(&bare, &rows));
+        assert!(claims.iter().all(|r| r.claim != "C4"));
     }
 
     #[test]

@@ -41,8 +41,8 @@ pub struct Case {
 }
 
 /// The files the rows of a case depend on: the planners' configs this experiment reads (with
-/// their quick overlays), the landmark set, and plan_eval's views (planned) or the condition's
-/// SfM model (free).
+/// their quick overlays), the landmark set (with its tracks and the mapping views when the
+/// tracks are evaluated), and plan_eval's views (planned) or the condition's SfM model (free).
 pub fn case_inputs(
     config: &Config,
     layout: &Layout,
@@ -57,6 +57,10 @@ pub fn case_inputs(
         v.push(p);
     }
     v.push(layout.landmark_set(condition, landmarks));
+    if config.tracks.is_some() {
+        v.push(layout.landmark_tracks(condition, landmarks));
+        v.push(layout.mapping_views(condition));
+    }
     v.push(match population {
         Population::Planned => layout.artifact(&plan_eval::VIEWS).with_extension("parquet"),
         Population::Free => layout.model_pointer(condition),
@@ -112,7 +116,7 @@ impl Setup {
     /// The set-up of `config` under `layout`.
     pub fn new(config: &Config, layout: &Layout, quick: bool) -> Result<Self> {
         let inputs = Inputs::load(config, quick)?;
-        let variants = config.variants()?;
+        let variants = config.all_maps()?;
         let mut source = inputs.rrt.worlds.clone();
         source.conditions = config.conditions.clone();
         source.landmark_sets = config.landmark_sets.clone();
@@ -140,6 +144,59 @@ impl Setup {
     }
 }
 
+/// The matchability learned from one landmark set's tracks (table `matchability`).
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct MatchabilityRow {
+    /// Scene condition.
+    pub condition: String,
+    /// Landmark set.
+    pub landmarks: String,
+    /// Mapping views.
+    pub views: u64,
+    /// Learned cone half-angle about the matched directions (deg).
+    pub width_deg: f64,
+    /// Learned distance factor (inf: unbounded).
+    pub scale: f64,
+    /// Youden's J at the choice (leave-one-view-out).
+    pub youden_j: f64,
+    /// Matched pairs admitted.
+    pub tpr: f64,
+    /// Visible, unmatched pairs admitted.
+    pub fpr: f64,
+    /// Matched (view, landmark) pairs.
+    pub matched_pairs: u64,
+    /// Visible, unmatched pairs.
+    pub unmatched_pairs: u64,
+}
+
+impl Setup {
+    /// The matchability of every condition and landmark set of `config` (learned from the
+    /// tracks, without building any map).
+    pub fn matchability_rows(&self, config: &Config) -> Result<Vec<MatchabilityRow>> {
+        let mut out = Vec::new();
+        for c in &config.conditions {
+            for l in &config.landmark_sets {
+                let world = self.worlds.world(c, l).map_err(err)?;
+                let m = world.matchability().map_err(err)?;
+                let f = m.fit;
+                out.push(MatchabilityRow {
+                    condition: c.clone(),
+                    landmarks: l.clone(),
+                    views: world.tracks.as_ref().map_or(0, |t| t.views.len() as u64),
+                    width_deg: f.width_deg,
+                    scale: f.scale,
+                    youden_j: f.youden_j,
+                    tpr: f.tpr,
+                    fpr: f.fpr,
+                    matched_pairs: f.positives,
+                    unmatched_pairs: f.negatives,
+                });
+            }
+        }
+        Ok(out)
+    }
+}
+
 /// A view before its predictors: where, and how it registered.
 struct View {
     unit: String,
@@ -158,7 +215,7 @@ pub fn run(case: &Case, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
     };
     let wm = setup.worlds.get(&case.condition, &case.landmarks)?;
     let spec = setup.inputs.rrt.build_for(&case.condition)?;
-    let counts = Counts::new(&wm, config, &spec);
+    let counts = Counts::new(&wm, config, &spec)?;
     let (lo, hi) = (spec.region_min, spec.region_max);
     Ok(views
         .into_iter()
@@ -190,6 +247,11 @@ pub fn run(case: &Case, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
                 quad_trace_08: f64::NAN,
                 fov_count: counts.fov.visible_count(&v.pose) as u64,
                 selected_count: counts.selected.visible_count(&v.pose) as u64,
+                gp_det_tracks: f64::NAN,
+                tracks_count: counts
+                    .tracks
+                    .as_ref()
+                    .map_or(0, |t| t.visible_count(&v.pose) as u64),
             };
             for variant in &setup.variants {
                 let Some(col) = Predictor::Map(*variant).column() else {
@@ -212,22 +274,35 @@ pub fn run(case: &Case, config: &Config, setup: &Setup) -> Result<Vec<Row>> {
 struct Counts {
     fov: PointCloudMap<DistanceRange>,
     selected: PointCloudMap<WarehouseSelector>,
+    tracks: Option<PointCloudMap<WarehouseSelector>>,
 }
 
 impl Counts {
-    fn new(wm: &WorldMaps, config: &Config, spec: &crate::planning::MapBuildSpec) -> Self {
+    fn new(wm: &WorldMaps, config: &Config, spec: &crate::planning::MapBuildSpec) -> Result<Self> {
         let camera = PinholeCamera::default();
         let lm = wm.world.landmarks.clone();
         let range = DistanceRange {
             min: config.fov_range_m.0,
             max: config.fov_range_m.1,
         };
-        Self {
-            fov: PointCloudMap::new(lm.clone(), camera, range, 1.0)
-                .expect("the default camera is valid"),
+        let tracks = match config.tracks {
+            None => None,
+            Some(_) => Some(
+                PointCloudMap::new(
+                    lm.clone(),
+                    camera,
+                    WarehouseSelector::with_tracks(&wm.world, spec).map_err(err)?,
+                    1.0,
+                )
+                .map_err(err)?,
+            ),
+        };
+        Ok(Self {
+            fov: PointCloudMap::new(lm.clone(), camera, range, 1.0).map_err(err)?,
             selected: PointCloudMap::new(lm, camera, WarehouseSelector::new(&wm.world, spec), 1.0)
-                .expect("the default camera is valid"),
-        }
+                .map_err(err)?,
+            tracks,
+        })
     }
 }
 
