@@ -29,6 +29,7 @@ py: setup
 # Build and query timings of the core in the paper's setting (divan).
 bench-core:
     cargo bench -p fif-core
+    cargo run --release --locked -p fif-core --example build_profile
 
 # Formatting and lints.
 check:

@@ -167,6 +167,84 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
     scratch: &mut FactorScratch,
     out: &mut [f64],
 ) {
+    positional_factor_clocked(
+        model,
+        kind,
+        position,
+        landmarks,
+        selector,
+        inv_sigma2,
+        scratch,
+        out,
+        &mut NoClock,
+    );
+}
+
+/// The phases of [`positional_factor`], in the order it runs them (what [`PhaseClock`] is told).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// The landmark selection and the bearings of the admitted landmarks.
+    Select,
+    /// The positional samples `S` (the GP's sigmoids, one `exp` each; eq. `sigmoid_vis_func`).
+    Samples,
+    /// The landmark FIMs `U` (or their traces).
+    Fims,
+    /// The product `S^T U` (or `S^T tr`, or the outer products).
+    Product,
+    /// The positional map `A` (the GP's `K^{-1}`, two triangular solves).
+    Map,
+}
+
+impl Phase {
+    /// Every phase, in order.
+    pub const ALL: [Phase; 5] = [
+        Phase::Select,
+        Phase::Samples,
+        Phase::Fims,
+        Phase::Product,
+        Phase::Map,
+    ];
+
+    /// `select`, `samples`, `fims`, `product`, `map`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Select => "select",
+            Phase::Samples => "samples",
+            Phase::Fims => "fims",
+            Phase::Product => "product",
+            Phase::Map => "map",
+        }
+    }
+}
+
+/// Told when a phase of [`positional_factor_clocked`] ends (the time since the previous call
+/// belongs to it).
+pub trait PhaseClock {
+    /// The phase that just ended.
+    fn lap(&mut self, phase: Phase);
+}
+
+/// A clock that keeps nothing (what [`positional_factor`] runs with).
+pub struct NoClock;
+
+impl PhaseClock for NoClock {
+    #[inline(always)]
+    fn lap(&mut self, _: Phase) {}
+}
+
+/// [`positional_factor`] telling `clock` where each phase ends (the same result, bit for bit).
+pub fn positional_factor_clocked<P: LandmarkSelector + ?Sized, C: PhaseClock>(
+    model: &VisibilityModel,
+    kind: FactorKind,
+    position: &Vector3,
+    landmarks: &[Point3],
+    selector: &P,
+    inv_sigma2: f64,
+    scratch: &mut FactorScratch,
+    out: &mut [f64],
+    clock: &mut C,
+) {
     let n = model.len();
     debug_assert_eq!(out.len(), n * kind.width());
     if scratch.product.nrows() != n {
@@ -181,23 +259,26 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
             continue;
         }
         let d = p.coords - position;
-        let n2 = d.norm_squared();
-        if !crate::limits::far_enough(n2) {
+        if !crate::limits::far_enough(d.norm_squared()) {
             continue;
         }
-        let norm = n2.sqrt();
         for a in 0..3 {
             scratch.p[a][l] = p[a];
-            scratch.u[a][l] = d[a] / norm;
         }
         l += 1;
         if l == scratch.ld {
-            add_chunk(model, kind, position, inv_sigma2, scratch, l, out, &mut acc);
+            clock.lap(Phase::Select);
+            add_chunk(
+                model, kind, position, inv_sigma2, scratch, l, out, &mut acc, clock,
+            );
             l = 0;
         }
     }
+    clock.lap(Phase::Select);
     if l > 0 {
-        add_chunk(model, kind, position, inv_sigma2, scratch, l, out, &mut acc);
+        add_chunk(
+            model, kind, position, inv_sigma2, scratch, l, out, &mut acc, clock,
+        );
     }
     if acc.gemm {
         let dst = |k: usize, j: usize| k * SYM6_LEN + j;
@@ -208,10 +289,12 @@ pub fn positional_factor<P: LandmarkSelector + ?Sized>(
                 out[dst(k, j)] = if acc.outer { out[dst(k, j)] + v } else { v };
             }
         }
+        clock.lap(Phase::Product);
     }
     if acc.gemm || acc.outer || acc.trace {
         model.apply_positional_map_rows(out, kind.width());
     }
+    clock.lap(Phase::Map);
 }
 
 /// Which accumulators a position's chunks used.
@@ -225,8 +308,29 @@ struct ChunkSums {
     trace: bool,
 }
 
+/// The unit bearings `u = (p - t) / |p - t|` of the first `l` gathered landmarks, vectorised
+/// across landmarks.
+fn bearings(t: &Vector3, p: &[Vec<f64>; 3], u: &mut [Vec<f64>; 3], l: usize) {
+    let [px, py, pz] = p;
+    let [ux, uy, uz] = u;
+    let (px, py, pz) = (&px[..l], &py[..l], &pz[..l]);
+    let (ux, uy, uz) = (&mut ux[..l], &mut uy[..l], &mut uz[..l]);
+    crate::simd::dispatch(
+        #[inline(always)]
+        || {
+            for i in 0..l {
+                let (dx, dy, dz) = (px[i] - t.x, py[i] - t.y, pz[i] - t.z);
+                let norm = (dx * dx + dy * dy + dz * dz).sqrt();
+                ux[i] = dx / norm;
+                uy[i] = dy / norm;
+                uz[i] = dz / norm;
+            }
+        },
+    );
+}
+
 /// Adds the (unmapped) factor of the `l` gathered landmarks in `scratch` to the accumulators.
-fn add_chunk(
+fn add_chunk<C: PhaseClock>(
     model: &VisibilityModel,
     kind: FactorKind,
     position: &Vector3,
@@ -235,12 +339,16 @@ fn add_chunk(
     l: usize,
     out: &mut [f64],
     acc: &mut ChunkSums,
+    clock: &mut C,
 ) {
     let n = model.len();
     let ld = scratch.ld;
+    bearings(position, &scratch.p, &mut scratch.u, l);
+    clock.lap(Phase::Select);
     let [px, py, pz] = &scratch.p;
     let [ux, uy, uz] = &scratch.u;
     model.positional_samples_batch(&ux[..l], &uy[..l], &uz[..l], &mut scratch.samples, ld);
+    clock.lap(Phase::Samples);
     match kind {
         // Few admitted landmarks: the outer products too (see `GEMM_MIN_LANDMARKS` for the
         // nalgebra bug this also avoids, and tests/regression_few_admitted_landmarks.rs).
@@ -262,6 +370,7 @@ fn add_chunk(
                     }
                 },
             );
+            clock.lap(Phase::Product);
             acc.outer = true;
         }
         FactorKind::Information => {
@@ -274,6 +383,7 @@ fn add_chunk(
                 &mut scratch.fims,
                 ld,
             );
+            clock.lap(Phase::Fims);
             match &mut scratch.f32_gemm {
                 None => {
                     // S^T as an N_v x l view of the l x N_v column-major samples; U as l x 21.
@@ -302,6 +412,7 @@ fn add_chunk(
                     }
                 }
             }
+            clock.lap(Phase::Product);
             acc.gemm = true;
         }
         FactorKind::Trace => {
@@ -313,10 +424,12 @@ fn add_chunk(
                 inv_sigma2,
                 &mut scratch.traces,
             );
+            clock.lap(Phase::Fims);
             let t = &scratch.traces[..l];
             for (g, o) in out.iter_mut().enumerate() {
                 *o += crate::scalar::dot(&scratch.samples[g * ld..g * ld + l], t);
             }
+            clock.lap(Phase::Product);
             acc.trace = true;
         }
     }

@@ -32,6 +32,26 @@ pub fn has_avx512() -> bool {
     }
 }
 
+/// Whether a vector division costs less than Newton's reciprocal iteration (ten FMAs) on the
+/// running CPU: true on AMD (Zen's divider runs beside its FMA pipes: a sigmoid with a division
+/// took 0.67 ns against 1.02 ns with Newton's steps on the 2-core EPYC VM), false elsewhere
+/// (Intel's 512-bit division has a quarter of the FMAs' throughput). Read from `cpuid` (its
+/// vendor string), no state kept.
+pub fn division_is_cheap() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[allow(unused_unsafe)]
+        // SAFETY: `cpuid` leaf 0 (the vendor string) exists on every x86-64 CPU.
+        let r = unsafe { std::arch::x86_64::__cpuid(0) };
+        let word = |s: &[u8; 4]| u32::from_le_bytes(*s);
+        r.ebx == word(b"Auth") && r.edx == word(b"enti") && r.ecx == word(b"cAMD")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn run_avx512<R>(f: impl FnOnce() -> R) -> R {

@@ -20,6 +20,8 @@ pub fn section(dir: &Path) -> Result<String, String> {
          get each map's metric at the view's camera pose on the planners' scale (the value RRT*\n\
          thresholds) and two landmark counts: in the FoV at 1-3 m (the threshold sets' definition),\n\
          and in the FoV and admitted by the maps' selection (view cone, 0.1-30 m, line of sight).\n\
+         Beyond the paper, the matchability learned from the SfM tracks gives a third count and a\n\
+         GP-det field built with it as the landmark selection (claim C4).\n\
          Intervals: percentile bootstrap over planned runs (within their landmark set) and free poses\n\
          (each with its views in both sets), every predictor of a drawn view with it.\n\
          `just predictive`.\n\n",

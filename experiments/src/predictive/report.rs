@@ -827,8 +827,8 @@ mod tests {
             .filter(|l| l.starts_with("| "))
             .collect();
         assert!(
-            lines.len() >= 7,
-            "header and 3 claims x 2 conditions: {lines:?}"
+            lines.len() >= 9,
+            "header and 4 claims x 2 conditions: {lines:?}"
         );
         crate::readme_quote::assert_readme_quotes(&lines);
     }

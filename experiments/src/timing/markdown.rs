@@ -77,6 +77,57 @@ pub fn table(rows: &[Row], config: &Config) -> Result<String> {
     Ok(md)
 }
 
+/// The builds' phases on one thread (us per lattice point) with the rate each reaches against
+/// its limit: the product and the GP's map against the FMA peak, the samples against the `exp`
+/// rate (the selection and the landmark FIMs have no counted work).
+pub fn phases_table(rows: &[Row]) -> String {
+    let f = |v: f64| format_number(v, 2);
+    let phases = fif_core::factor::Phase::ALL;
+    let mut md = String::from(
+        "\nEach build's phases on one thread (`fif_core::field::profile_build`; us per lattice point, and in brackets the phase's rate over its limit: GFLOP/s over the FMA peak for the product and the map, exp/s over the exp rate for the samples):\n\n| map |",
+    );
+    for p in phases {
+        md.push_str(&format!(" {} |", p.name()));
+    }
+    md.push_str(" sum |\n|---|");
+    md.push_str(&"---|".repeat(phases.len() + 1));
+    md.push('\n');
+    let maps: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.stage == "phase")
+        .map(|r| r.map.as_str())
+        .fold(Vec::new(), |mut v, m| {
+            if !v.contains(&m) {
+                v.push(m);
+            }
+            v
+        });
+    for m in maps {
+        md.push_str(&format!("| {m} |"));
+        let mut sum = 0.0;
+        for p in phases {
+            let Some(r) = rows
+                .iter()
+                .find(|r| r.map == m && r.stage == "phase" && r.metric == p.name())
+            else {
+                md.push_str(" - |");
+                continue;
+            };
+            sum += r.median_us;
+            let ratio = if r.peak_ratio.is_finite() {
+                format!(" ({})", f(r.peak_ratio))
+            } else if r.exp_ratio.is_finite() {
+                format!(" ({})", f(r.exp_ratio))
+            } else {
+                String::new()
+            };
+            md.push_str(&format!(" {}{ratio} |", f(r.median_us)));
+        }
+        md.push_str(&format!(" {} |\n", f(sum)));
+    }
+    md
+}
+
 /// Each build and query against the machine's limits measured in the same run.
 pub fn limits_table(rows: &[Row]) -> String {
     let f = |v: f64| format_number(v, 2);
@@ -109,6 +160,7 @@ pub fn limits_table(rows: &[Row]) -> String {
             f(r.exp_ratio)
         ));
     }
+    md.push_str(&phases_table(rows));
     md.push_str(
         "\n| map | query | bytes read | GB/s | / triad bandwidth |\n|---|---|---|---|---|\n",
     );

@@ -28,7 +28,8 @@ pub struct Timing;
 
 impl Experiment for Timing {
     const NAME: &'static str = "timing";
-    const REVISION: u32 = 1;
+    /// 2: each field's build phases on one thread (stage `phase`).
+    const REVISION: u32 = 2;
     const CASE_LISTS: &'static [&'static str] = &["maps"];
     const PARALLEL: bool = false;
     type Config = Config;

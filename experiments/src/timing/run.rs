@@ -229,6 +229,7 @@ pub fn field(map: &str, s: &Setup) -> Result<Vec<Row>> {
         },
         ..Row::limits_free()
     }];
+    rows.extend(phase_rows(map, &field, s, map.starts_with("G-"))?);
     let read = |trilinear: bool| field_query_bytes(n_v, kind, trilinear, 8);
     let near = field.at(QueryAt::Nearest);
     let tri = field.at(QueryAt::Trilinear);
@@ -243,6 +244,46 @@ pub fn field(map: &str, s: &Setup) -> Result<Vec<Row>> {
     let t = time_queries(&s.poses, s.reps, |p| ev(Metric::Trace, &tri, p));
     rows.push(query_row(map, "trace", t, s.reps).reading(read(true)));
     Ok(rows)
+}
+
+/// The build's phases on one thread (stage `phase`, metric the phase; `median_us` per lattice
+/// point), each with the work that sizes it ([`super::work::phase_work`]): the samples' `exp`s,
+/// the product's and the positional map's FLOPs.
+fn phase_rows(map: &str, field: &fif_core::Field, s: &Setup, gp: bool) -> Result<Vec<Row>> {
+    let profile = fif_core::field::profile_build(
+        field.model(),
+        field.kind(),
+        &s.lattice,
+        &s.landmarks,
+        &fif_core::AllLandmarks,
+        1.0,
+    )
+    .map_err(|e| crate::harness::HarnessError::Experiment(format!("{map}: profile: {e}")))?;
+    let n_v = fif_core::VisibilityApprox::len(field.model());
+    let points = profile.points as f64;
+    Ok(fif_core::factor::Phase::ALL
+        .iter()
+        .map(|&phase| {
+            let secs = profile.of(phase);
+            let us = secs * 1e6 / points;
+            let w = super::work::phase_work(phase, n_v, field.kind(), gp, &profile);
+            let rate = |x: f64| if x > 0.0 { x / secs } else { f64::NAN };
+            Row {
+                map: map.into(),
+                stage: "phase".into(),
+                metric: phase.name().into(),
+                median_us: us,
+                p10_us: us,
+                p90_us: us,
+                n: profile.points as u64,
+                build_s: secs,
+                threads: 1,
+                gflops: rate(w.flops) / 1e9,
+                exps_per_s: rate(w.exps),
+                ..Row::limits_free()
+            }
+        })
+        .collect())
 }
 
 /// The `limits` case: the measured single-core FMA peak, exp rate and triad bandwidth (map
@@ -294,7 +335,7 @@ pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
     rows.iter()
         .map(|r| {
             let mut r = r.clone();
-            if r.stage == "build" {
+            if r.stage == "build" || r.stage == "phase" {
                 let t = r.threads.max(1) as f64;
                 r.peak_ratio = r.gflops / (peak * t);
                 r.exp_ratio = r.exps_per_s / (exp * t);

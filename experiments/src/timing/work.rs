@@ -42,6 +42,41 @@ pub fn build_work(
     }
 }
 
+/// The work of one phase of a profiled build ([`fif_core::factor::Phase`]) over its admitted
+/// landmarks (summed over the lattice points): the samples' `exp`s (GP only: one per landmark and
+/// sample axis), the product's `2 N_v L w` FLOPs, the GP's map `2 N_v^2 w` per point; the
+/// selection and the landmark FIMs have no counted work (0).
+pub fn phase_work(
+    phase: fif_core::factor::Phase,
+    n_v: usize,
+    kind: FactorKind,
+    gp: bool,
+    profile: &fif_core::field::BuildProfile,
+) -> BuildWork {
+    use fif_core::factor::Phase;
+    let (n, w) = (n_v as f64, kind.width() as f64);
+    let (l, p) = (profile.admitted as f64, profile.points as f64);
+    let none = BuildWork {
+        flops: 0.0,
+        exps: 0.0,
+    };
+    match phase {
+        Phase::Samples if gp => BuildWork {
+            flops: 0.0,
+            exps: n * l,
+        },
+        Phase::Product => BuildWork {
+            flops: 2.0 * n * l * w,
+            exps: 0.0,
+        },
+        Phase::Map if gp => BuildWork {
+            flops: 2.0 * n * n * w * p,
+            exps: 0.0,
+        },
+        _ => none,
+    }
+}
+
 /// Bytes of factors one field query reads: one lattice point (nearest) or 8 (trilinear), of
 /// `n_v * width` numbers of `scalar_bytes` each.
 pub fn field_query_bytes(
@@ -81,5 +116,24 @@ mod tests {
         );
         assert_eq!(field_query_bytes(70, FactorKind::Trace, false, 8), 560.0);
         assert_eq!(point_cloud_query_bytes(1000), 24000.0);
+        // The phases add up to the build's work: products + solves, and every exp in the samples.
+        let profile = fif_core::field::BuildProfile {
+            seconds: [1.0; 5],
+            points: 3249,
+            admitted: 3249 * 1000,
+        };
+        let all = fif_core::factor::Phase::ALL
+            .map(|ph| phase_work(ph, 70, FactorKind::Information, true, &profile));
+        let whole = build_work(70, FactorKind::Information, true, 3249, 1000);
+        assert_eq!(all.iter().map(|x| x.flops).sum::<f64>(), whole.flops);
+        assert_eq!(all.iter().map(|x| x.exps).sum::<f64>(), whole.exps);
+        let q = phase_work(
+            fif_core::factor::Phase::Samples,
+            10,
+            FactorKind::Trace,
+            false,
+            &profile,
+        );
+        assert_eq!(q.exps, 0.0, "the quadratic model has no exp");
     }
 }

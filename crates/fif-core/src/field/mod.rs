@@ -6,6 +6,7 @@ mod block_compare;
 mod block_io;
 mod build;
 mod lattice;
+mod profile;
 mod query;
 
 pub use crate::scalar::{FactorScalar, dot};
@@ -13,6 +14,7 @@ pub use block::{BlockField, BlockFieldQuery, BlockKey, DEFAULT_BLOCK_SIZE, MAX_B
 pub use block_io::{BLOCK_FILE_MAGIC, BLOCK_FILE_VERSION, BlockHeader};
 pub use build::BuildOptions;
 pub use lattice::{LATTICE_TOLERANCE, Lattice, TrilinearCell};
+pub use profile::{BuildProfile, profile_build};
 pub use query::{CornerFactors, FactorSource, FieldQuery, QueryAt};
 
 use serde::{Deserialize, Serialize};

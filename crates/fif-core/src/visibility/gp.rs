@@ -146,6 +146,10 @@ pub struct GpVisibility {
     /// The Cholesky factor `L` (`K = L L^T`), row-major, for the row-oriented substitution of
     /// [`GpVisibility::solve_rows`].
     l_rows: Vec<f64>,
+    /// `L^T`, row-major (row `i` holds column `i` of `L`), for the backward substitution.
+    lt_rows: Vec<f64>,
+    /// `1 / L_ii`.
+    inv_diag: Vec<f64>,
     cos_alpha: f64,
     inv_2l2: f64,
 }
@@ -160,6 +164,30 @@ impl TryFrom<GpParams> for GpVisibility {
     type Error = FifError;
     fn try_from(p: GpParams) -> Result<Self> {
         Self::new(p)
+    }
+}
+
+/// The samples of one axis for the bearings `u` (eq. `sigmoid_vis_func`), into `col`; inlined
+/// into the caller's dispatched (vectorised) code.
+#[inline(always)]
+fn sigmoid_column<const NEWTON: bool>(
+    col: &mut [f64],
+    [ax, ay, az]: [f64; 3],
+    [ux, uy, uz]: [&[f64]; 3],
+    cos_alpha: f64,
+    k_s: f64,
+    fma: bool,
+) {
+    let l = col.len();
+    let (ux, uy, uz) = (&ux[..l], &uy[..l], &uz[..l]);
+    for i in 0..l {
+        col[i] = super::sigmoid::sigmoid_visibility_fused(
+            ax * ux[i] + ay * uy[i] + az * uz[i],
+            cos_alpha,
+            k_s,
+            fma,
+            NEWTON,
+        );
     }
 }
 
@@ -187,6 +215,11 @@ impl GpVisibility {
             .flat_map(|i| (0..n).map(move |j| (i, j)))
             .map(|(i, j)| lm[(i, j)])
             .collect();
+        let lt_rows = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| lm[(j, i)])
+            .collect();
+        let inv_diag = (0..n).map(|i| 1.0 / lm[(i, i)]).collect();
         Ok(Self {
             cos_alpha: params.hfov_deg.to_radians().cos(),
             params,
@@ -194,6 +227,8 @@ impl GpVisibility {
             soa,
             chol,
             l_rows,
+            lt_rows,
+            inv_diag,
             inv_2l2,
         })
     }
@@ -215,8 +250,88 @@ impl GpVisibility {
 
     /// Solves `K X = M` in place for a row-major `N_s x w` matrix `m` by forward and backward
     /// substitution with the Cholesky factor (`L Y = M`, then `L^T X = Y`); each step is a
-    /// `w`-wide row operation, vectorised.
+    /// `w`-wide row operation, vectorised. The widths of the factors (21 for information, 1 for
+    /// trace factors) run kernels of that fixed width with fused multiply-adds (the same
+    /// substitution; round-off apart, the same result).
     pub fn solve_rows(&self, m: &mut [f64], w: usize) {
+        match w {
+            crate::sym6::SYM6_LEN => self.solve_rows_fixed::<{ crate::sym6::SYM6_LEN }>(m),
+            1 => self.solve_rows_one(m),
+            _ => self.solve_rows_any(m, w),
+        }
+    }
+
+    /// [`GpVisibility::solve_rows`] for rows of `W` numbers: each row is held in `W` accumulators
+    /// (registers) while the earlier rows are subtracted from it.
+    fn solve_rows_fixed<const W: usize>(&self, m: &mut [f64]) {
+        let n = self.axes.len();
+        let (l, lt, inv) = (&self.l_rows, &self.lt_rows, &self.inv_diag);
+        crate::simd::dispatch_fma(
+            #[inline(always)]
+            |fma| {
+                let sub = |acc: f64, a: f64, b: f64| {
+                    if fma {
+                        (-a).mul_add(b, acc)
+                    } else {
+                        acc - a * b
+                    }
+                };
+                for i in 0..n {
+                    let (done, rest) = m.split_at_mut(i * W);
+                    let row = &mut rest[..W];
+                    let mut acc = [0.0; W];
+                    acc.copy_from_slice(row);
+                    for (j, &lij) in l[i * n..i * n + i].iter().enumerate() {
+                        let src = &done[j * W..(j + 1) * W];
+                        for c in 0..W {
+                            acc[c] = sub(acc[c], lij, src[c]);
+                        }
+                    }
+                    for c in 0..W {
+                        row[c] = acc[c] * inv[i];
+                    }
+                }
+                for i in (0..n).rev() {
+                    let (head, tail) = m.split_at_mut((i + 1) * W);
+                    let row = &mut head[i * W..];
+                    let mut acc = [0.0; W];
+                    acc.copy_from_slice(row);
+                    for (k, &lji) in lt[i * n + i + 1..(i + 1) * n].iter().enumerate() {
+                        let src = &tail[k * W..(k + 1) * W];
+                        for c in 0..W {
+                            acc[c] = sub(acc[c], lji, src[c]);
+                        }
+                    }
+                    for c in 0..W {
+                        row[c] = acc[c] * inv[i];
+                    }
+                }
+            },
+        )
+    }
+
+    /// [`GpVisibility::solve_rows`] for one column: each step is a dot product of a row of `L`
+    /// (or of `L^T`) with the solved part.
+    fn solve_rows_one(&self, m: &mut [f64]) {
+        let n = self.axes.len();
+        let (l, lt, inv) = (&self.l_rows, &self.lt_rows, &self.inv_diag);
+        crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                for i in 0..n {
+                    let d = crate::scalar::dot(&l[i * n..i * n + i], &m[..i]);
+                    m[i] = (m[i] - d) * inv[i];
+                }
+                for i in (0..n).rev() {
+                    let d = crate::scalar::dot(&lt[i * n + i + 1..(i + 1) * n], &m[i + 1..n]);
+                    m[i] = (m[i] - d) * inv[i];
+                }
+            },
+        )
+    }
+
+    /// [`GpVisibility::solve_rows`] for any width.
+    fn solve_rows_any(&self, m: &mut [f64], w: usize) {
         let n = self.axes.len();
         let l = &self.l_rows;
         crate::simd::dispatch(
@@ -313,19 +428,19 @@ impl VisibilityApprox for GpVisibility {
         let l = ux.len();
         let (uy, uz) = (&uy[..l], &uz[..l]);
         let (k_s, ca) = (self.params.k_s, self.cos_alpha);
+        let newton = !crate::simd::division_is_cheap();
         crate::simd::dispatch_fma(
             #[inline(always)]
             |fma| {
                 for g in 0..self.axes.len() {
-                    let (ax, ay, az) = (self.soa[0][g], self.soa[1][g], self.soa[2][g]);
+                    let axis = [self.soa[0][g], self.soa[1][g], self.soa[2][g]];
                     let col = &mut out[g * ld..g * ld + l];
-                    for i in 0..l {
-                        col[i] = super::sigmoid::sigmoid_visibility_fused(
-                            ax * ux[i] + ay * uy[i] + az * uz[i],
-                            ca,
-                            k_s,
-                            fma,
-                        );
+                    let u = [ux, uy, uz];
+                    // The reciprocal's method is a constant in each copy of the loop.
+                    if newton {
+                        sigmoid_column::<true>(col, axis, u, ca, k_s, fma);
+                    } else {
+                        sigmoid_column::<false>(col, axis, u, ca, k_s, fma);
                     }
                 }
             },
@@ -379,8 +494,37 @@ mod tests {
 
     #[test]
     fn row_solve_equals_cholesky_solve() {
+        for w in [21, 1, 3] {
+            row_solve_of_width(w);
+        }
+    }
+
+    #[test]
+    fn the_fixed_width_solves_equal_the_general_one_to_round_off() {
+        for n in [30, 70, 150] {
+            let gp = GpVisibility::shipped(n).unwrap();
+            for w in [21, 1] {
+                let m: Vec<f64> = (0..n * w)
+                    .map(|i| ((i * 37 % 101) as f64 - 50.0) / 7.0)
+                    .collect();
+                let (mut fast, mut slow) = (m.clone(), m.clone());
+                gp.solve_rows(&mut fast, w);
+                gp.solve_rows_any(&mut slow, w);
+                let scale = slow.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                let worst = fast
+                    .iter()
+                    .zip(&slow)
+                    .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                assert!(
+                    worst <= 1e-12 * scale,
+                    "N_s={n} w={w}: {worst:e} of {scale:e}"
+                );
+            }
+        }
+    }
+
+    fn row_solve_of_width(w: usize) {
         let gp = GpVisibility::shipped(50).unwrap();
-        let w = 21;
         let m: Vec<f64> = (0..50 * w)
             .map(|i| ((i * 37 % 101) as f64 - 50.0) / 7.0)
             .collect();

@@ -7,12 +7,23 @@ pub fn sigmoid_visibility(cos_theta: f64, cos_alpha: f64, k_s: f64) -> f64 {
 }
 
 /// [`sigmoid_visibility`] with fused multiply-adds when `fma` (see [`crate::simd::dispatch_fma`]):
-/// then the reciprocal is also taken by Newton's iteration (a division has several times the
-/// throughput cost of the ten FMAs), to within an ulp or two.
+/// then, when `newton`, the reciprocal is also taken by Newton's iteration (to within an ulp or
+/// two), which is cheaper than a division where the divider's throughput is low; see
+/// [`crate::simd::division_is_cheap`]. Pass constants so that the branches fold away.
 #[inline(always)]
-pub fn sigmoid_visibility_fused(cos_theta: f64, cos_alpha: f64, k_s: f64, fma: bool) -> f64 {
+pub fn sigmoid_visibility_fused(
+    cos_theta: f64,
+    cos_alpha: f64,
+    k_s: f64,
+    fma: bool,
+    newton: bool,
+) -> f64 {
     let a = 1.0 + crate::fastexp::exp_fused(-k_s * (cos_theta - cos_alpha), fma);
-    if fma { reciprocal_newton(a) } else { 1.0 / a }
+    if fma && newton {
+        reciprocal_newton(a)
+    } else {
+        1.0 / a
+    }
 }
 
 /// `1/a` for finite `a >= 1` (as in the sigmoid): a bit-level seed (relative error below 1/8) and
@@ -40,11 +51,13 @@ mod tests {
             a *= 1.0137;
         }
         for c in [-1.0, -0.3, 0.2, std::f64::consts::FRAC_1_SQRT_2, 0.9, 1.0] {
-            let (x, y) = (
-                sigmoid_visibility_fused(c, std::f64::consts::FRAC_1_SQRT_2, 15.0, true),
-                sigmoid_visibility(c, std::f64::consts::FRAC_1_SQRT_2, 15.0),
-            );
-            assert!((x - y).abs() <= 1e-14 * y, "{c}: {x} vs {y}");
+            let y = sigmoid_visibility(c, std::f64::consts::FRAC_1_SQRT_2, 15.0);
+            // Newton's reciprocal, the division, and both without FMA.
+            for (fma, newton) in [(true, true), (true, false), (false, true), (false, false)] {
+                let x =
+                    sigmoid_visibility_fused(c, std::f64::consts::FRAC_1_SQRT_2, 15.0, fma, newton);
+                assert!((x - y).abs() <= 1e-14 * y, "{c} {fma} {newton}: {x} vs {y}");
+            }
         }
     }
 }
