@@ -121,9 +121,49 @@ pub fn triad_gbs(n: usize, passes: usize) -> Limit {
     })
 }
 
+/// The array sizes of the read bandwidths (bytes): one in each cache level of a current x86
+/// core (L1 32-48 KB, L2 0.5-2 MB, L3 16-32 MB) and one far beyond (memory).
+pub const READ_SIZES: [usize; 4] = [16 << 10, 256 << 10, 8 << 20, 768 << 20];
+
+/// The name of the read limit over `bytes` (`read_16k`, `read_256k`, `read_8m`, `read_768m`).
+pub fn read_name(bytes: usize) -> String {
+    if bytes >= 1 << 20 {
+        format!("read_{}m", bytes >> 20)
+    } else {
+        format!("read_{}k", bytes >> 10)
+    }
+}
+
+/// The single-core read bandwidth (GB/s) of summing an array of `bytes` bytes (four partial sums,
+/// vectorised), repeated until about `total` bytes are read per pass: the bandwidth of the cache
+/// level (or memory) that holds it, what a query reading its lattice points can reach.
+pub fn read_gbs(bytes: usize, total: usize, passes: usize) -> Limit {
+    let n = (bytes / 8).max(64);
+    let v: Vec<f64> = (0..n).map(|i| 1.0 + (i % 3) as f64).collect();
+    let rounds = (total / (n * 8)).max(1);
+    best(passes, (rounds * n * 8) as f64 / 1e9, || {
+        fif_core::simd::dispatch(
+            #[inline(always)]
+            || {
+                let mut acc = 0.0;
+                for _ in 0..rounds {
+                    acc += fif_core::field::dot(black_box(&v[..]), &v);
+                }
+                acc
+            },
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn read_limits_are_named_by_their_size() {
+        let names: Vec<String> = READ_SIZES.iter().map(|&b| read_name(b)).collect();
+        assert_eq!(names, ["read_16k", "read_256k", "read_8m", "read_768m"]);
+    }
 
     #[test]
     fn the_kernels_compute_what_they_count() {
@@ -135,6 +175,7 @@ mod tests {
             fma_peak_gflops(10, 2),
             exp_rate(256, 2, 2),
             triad_gbs(1024, 2),
+            read_gbs(16 << 10, 1 << 20, 2),
         ] {
             assert!(
                 l.value.is_finite() && l.value > 0.0 && l.seconds > 0.0,

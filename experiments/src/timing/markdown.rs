@@ -128,6 +128,22 @@ pub fn phases_table(rows: &[Row]) -> String {
     md
 }
 
+/// The read bandwidths by array size (the cache levels), one line.
+fn reads_line(rows: &[Row]) -> String {
+    let reads: Vec<String> = rows
+        .iter()
+        .filter(|r| r.map == super::run::LIMITS && r.metric.starts_with("read_"))
+        .map(|r| format!("{} {} GB/s", r.metric, format_number(r.gb_per_s, 2)))
+        .collect();
+    if reads.is_empty() {
+        return String::new();
+    }
+    format!(
+        "\nRead bandwidth on one core by the size of the array read (the cache level that holds it): {}. Each query below is set against the smallest array that holds its whole field (random poses touch all of it).\n",
+        reads.join(", ")
+    )
+}
+
 /// Each build and query against the machine's limits measured in the same run.
 pub fn limits_table(rows: &[Row]) -> String {
     let f = |v: f64| format_number(v, 2);
@@ -161,17 +177,24 @@ pub fn limits_table(rows: &[Row]) -> String {
         ));
     }
     md.push_str(&phases_table(rows));
+    md.push_str(&reads_line(rows));
     md.push_str(
-        "\n| map | query | bytes read | GB/s | / triad bandwidth |\n|---|---|---|---|---|\n",
+        "\n| map | query | bytes read | GB/s | / triad bandwidth | field in | / that read bandwidth |\n|---|---|---|---|---|---|---|\n",
     );
     for r in rows.iter().filter(|r| r.stage == "query") {
+        let level = if r.level_bytes.is_finite() {
+            super::limits::read_name(r.level_bytes as usize)
+        } else {
+            "-".into()
+        };
         md.push_str(&format!(
-            "| {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {level} | {} |\n",
             r.map,
             r.metric,
             r.bytes_read,
             f(r.gb_per_s),
-            f(r.bw_ratio)
+            f(r.bw_ratio),
+            f(r.level_ratio)
         ));
     }
     md.push_str("\nBuild FLOPs count the products `S^T U` and the GP's solves only, over the whole build time (a lower bound of the products' own rate); bytes read count the factors of the 1 (fim: nearest) or 8 (det, mineig, trace: trilinear) lattice points, or the landmarks of the point cloud.\n");

@@ -54,6 +54,12 @@ pub struct Row {
     pub gb_per_s: f64,
     /// `gb_per_s` over the measured bandwidth.
     pub bw_ratio: f64,
+    /// Queries: the array size (bytes) of the read bandwidth the field's factors fit in (the
+    /// smallest of [`super::limits::READ_SIZES`] at least the field's bytes); the `read_*`
+    /// limits: their array size.
+    pub level_bytes: f64,
+    /// Queries: `gb_per_s` over that read bandwidth (filled when the tables are made).
+    pub level_ratio: f64,
 }
 
 /// The setting: landmarks, lattice, poses, the point cloud.
@@ -147,6 +153,8 @@ impl Row {
             bytes_read: nan,
             gb_per_s: nan,
             bw_ratio: nan,
+            level_bytes: nan,
+            level_ratio: nan,
         }
     }
 
@@ -243,6 +251,8 @@ pub fn field(map: &str, s: &Setup) -> Result<Vec<Row>> {
     }
     let t = time_queries(&s.poses, s.reps, |p| ev(Metric::Trace, &tri, p));
     rows.push(query_row(map, "trace", t, s.reps).reading(read(true)));
+    let t = time_queries(&s.poses, s.reps, |p| ev(Metric::Trace, &near, p));
+    rows.push(query_row(map, TRACE_NEAREST, t, s.reps).reading(read(false)));
     Ok(rows)
 }
 
@@ -302,7 +312,16 @@ pub fn limits(s: &Setup) -> Result<Vec<Row>> {
     let exp = exp_rate(4096, 2000, s.limit_passes);
     let elements = ((s.triad_mb * 1e6 / 24.0) as usize).max(1024);
     let triad = triad_gbs(elements, s.limit_passes);
-    Ok(vec![
+    let reads = super::limits::READ_SIZES.map(|b| {
+        let l = super::limits::read_gbs(b, 1 << 30, s.limit_passes);
+        Row {
+            gb_per_s: l.value,
+            bytes_read: b as f64,
+            level_bytes: b as f64,
+            ..row(&super::limits::read_name(b), l)
+        }
+    });
+    let mut out = vec![
         Row {
             gflops: fma.value,
             ..row("fma_peak", fma)
@@ -316,11 +335,17 @@ pub fn limits(s: &Setup) -> Result<Vec<Row>> {
             bytes_read: (elements * 24) as f64,
             ..row("triad", triad)
         },
-    ])
+    ];
+    out.extend(reads);
+    Ok(out)
 }
 
 /// The map name of the limits case.
 pub const LIMITS: &str = "limits";
+
+/// The metric of the trace query at the nearest lattice point (the table's `trace` is
+/// trilinear, as the paper's).
+pub const TRACE_NEAREST: &str = "trace_nearest";
 
 /// Fills the ratio columns of `rows` from its `limits` rows (NaN where a limit is missing).
 pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
@@ -332,6 +357,28 @@ pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
     let peak = limit("fma_peak", |r| r.gflops);
     let exp = limit("exp_rate", |r| r.exps_per_s);
     let bw = limit("triad", |r| r.gb_per_s);
+    let field_bytes = |map: &str| {
+        rows.iter()
+            .find(|r| r.map == map && r.stage == "build")
+            .map_or(f64::NAN, |r| r.bytes)
+    };
+    // The smallest read array that holds the field (the largest if none does).
+    let level = |bytes: f64| {
+        let reads: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.map == LIMITS && r.metric.starts_with("read_"))
+            .collect();
+        reads
+            .iter()
+            .filter(|r| r.level_bytes >= bytes)
+            .min_by(|a, b| a.level_bytes.total_cmp(&b.level_bytes))
+            .or_else(|| {
+                reads
+                    .iter()
+                    .max_by(|a, b| a.level_bytes.total_cmp(&b.level_bytes))
+            })
+            .map(|r| (r.level_bytes, r.gb_per_s))
+    };
     rows.iter()
         .map(|r| {
             let mut r = r.clone();
@@ -341,6 +388,10 @@ pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
                 r.exp_ratio = r.exps_per_s / (exp * t);
             } else if r.stage == "query" {
                 r.bw_ratio = r.gb_per_s / bw;
+                if let Some((b, gbs)) = level(field_bytes(&r.map)) {
+                    r.level_bytes = b;
+                    r.level_ratio = r.gb_per_s / gbs;
+                }
             }
             r
         })
