@@ -134,11 +134,27 @@ pub fn read_name(bytes: usize) -> String {
     }
 }
 
-/// The single-core read bandwidth (GB/s) of summing an array of `bytes` bytes (four partial sums,
+/// Independent partial sums of [`read_gbs`] (four AVX-512 registers: enough that the adds'
+/// latency never limits the loads).
+const READ_LANES: usize = 32;
+
+/// The sum of `v` in [`READ_LANES`] independent partial sums (a whole number of lanes read).
+#[inline(always)]
+fn sum_wide(v: &[f64]) -> f64 {
+    let mut acc = [0.0f64; READ_LANES];
+    for chunk in v.chunks_exact(READ_LANES) {
+        for l in 0..READ_LANES {
+            acc[l] += chunk[l];
+        }
+    }
+    acc.iter().sum()
+}
+
+/// The single-core read bandwidth (GB/s) of summing an array of `bytes` bytes ([`sum_wide`],
 /// vectorised), repeated until about `total` bytes are read per pass: the bandwidth of the cache
 /// level (or memory) that holds it, what a query reading its lattice points can reach.
 pub fn read_gbs(bytes: usize, total: usize, passes: usize) -> Limit {
-    let n = (bytes / 8).max(64);
+    let n = (bytes / 8 / READ_LANES).max(1) * READ_LANES;
     let v: Vec<f64> = (0..n).map(|i| 1.0 + (i % 3) as f64).collect();
     let rounds = (total / (n * 8)).max(1);
     best(passes, (rounds * n * 8) as f64 / 1e9, || {
@@ -147,7 +163,7 @@ pub fn read_gbs(bytes: usize, total: usize, passes: usize) -> Limit {
             || {
                 let mut acc = 0.0;
                 for _ in 0..rounds {
-                    acc += fif_core::field::dot(black_box(&v[..]), &v);
+                    acc += sum_wide(black_box(&v[..]));
                 }
                 acc
             },
@@ -163,6 +179,9 @@ mod tests {
     fn read_limits_are_named_by_their_size() {
         let names: Vec<String> = READ_SIZES.iter().map(|&b| read_name(b)).collect();
         assert_eq!(names, ["read_16k", "read_256k", "read_8m", "read_768m"]);
+        // The wide sum adds every element: 1 + 2 + ... + 64.
+        let v: Vec<f64> = (1..=64).map(f64::from).collect();
+        assert_eq!(sum_wide(&v), 2080.0);
     }
 
     #[test]
