@@ -29,8 +29,9 @@ pub struct Timing;
 impl Experiment for Timing {
     const NAME: &'static str = "timing";
     /// 2: each field's build phases on one thread (stage `phase`); 3: the trace query at the
-    /// nearest lattice point, and the read bandwidth of each cache level beside each query.
-    const REVISION: u32 = 3;
+    /// nearest lattice point, and the read bandwidth of each cache level beside each query; 4: that
+    /// bandwidth read with 32 partial sums.
+    const REVISION: u32 = 4;
     const CASE_LISTS: &'static [&'static str] = &["maps"];
     const PARALLEL: bool = false;
     type Config = Config;
