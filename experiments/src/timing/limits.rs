@@ -121,9 +121,37 @@ pub fn triad_gbs(n: usize, passes: usize) -> Limit {
     })
 }
 
-/// The array sizes of the read bandwidths (bytes): one in each cache level of a current x86
-/// core (L1 32-48 KB, L2 0.5-2 MB, L3 16-32 MB) and one far beyond (memory).
+/// The array sizes of the read bandwidths where the machine does not say its caches (bytes): one
+/// in each cache level of a current x86 core and one far beyond (memory).
 pub const READ_SIZES: [usize; 4] = [16 << 10, 256 << 10, 8 << 20, 768 << 20];
+
+/// The array sizes of the read bandwidths (bytes): half of each data cache level of CPU 0 as
+/// Linux reports them (`/sys/devices/system/cpu/cpu0/cache/index*/`), then 768 MB (memory);
+/// [`READ_SIZES`] where they cannot be read.
+pub fn read_sizes() -> Vec<usize> {
+    let dir = std::path::Path::new("/sys/devices/system/cpu/cpu0/cache");
+    let mut levels: Vec<(u32, usize)> = (0..8)
+        .filter_map(|i| {
+            let f = |name: &str| std::fs::read_to_string(dir.join(format!("index{i}/{name}"))).ok();
+            let kind = f("type")?;
+            if kind.trim() == "Instruction" {
+                return None;
+            }
+            let level: u32 = f("level")?.trim().parse().ok()?;
+            let size = f("size")?;
+            let kb: usize = size.trim().strip_suffix('K')?.parse().ok()?;
+            Some((level, kb << 10))
+        })
+        .collect();
+    levels.sort();
+    levels.dedup_by_key(|l| l.0);
+    if levels.len() < 2 {
+        return READ_SIZES.to_vec();
+    }
+    let mut sizes: Vec<usize> = levels.iter().map(|l| l.1 / 2).collect();
+    sizes.push(768 << 20);
+    sizes
+}
 
 /// The name of the read limit over `bytes` (`read_16k`, `read_256k`, `read_8m`, `read_768m`).
 pub fn read_name(bytes: usize) -> String {
@@ -179,6 +207,10 @@ mod tests {
     fn read_limits_are_named_by_their_size() {
         let names: Vec<String> = READ_SIZES.iter().map(|&b| read_name(b)).collect();
         assert_eq!(names, ["read_16k", "read_256k", "read_8m", "read_768m"]);
+        // Ascending, ending in memory, whatever the machine says.
+        let sizes = read_sizes();
+        assert!(sizes.windows(2).all(|w| w[0] < w[1]), "{sizes:?}");
+        assert_eq!(sizes.last(), Some(&(768 << 20)));
         // The wide sum adds every element: 1 + 2 + ... + 64.
         let v: Vec<f64> = (1..=64).map(f64::from).collect();
         assert_eq!(sum_wide(&v), 2080.0);

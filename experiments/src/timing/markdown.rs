@@ -139,7 +139,7 @@ fn reads_line(rows: &[Row]) -> String {
         return String::new();
     }
     format!(
-        "\nRead bandwidth on one core by the size of the array read (the cache level that holds it): {}. Each query below is set against the smallest array that holds its whole field (random poses touch all of it).\n",
+        "\nRead bandwidth on one core by the size of the array read (the cache level that holds it): {}. Each query below is set against the smallest array that holds what its timed poses touch (the poses times the bytes one query reads, at most the whole field).\n",
         reads.join(", ")
     )
 }

@@ -54,9 +54,12 @@ pub struct Row {
     pub gb_per_s: f64,
     /// `gb_per_s` over the measured bandwidth.
     pub bw_ratio: f64,
-    /// Queries: the array size (bytes) of the read bandwidth the field's factors fit in (the
-    /// smallest of [`super::limits::READ_SIZES`] at least the field's bytes); the `read_*`
-    /// limits: their array size.
+    /// Queries: the bytes the timed poses touch (the poses times `bytes_read`, or the whole
+    /// field or point cloud if smaller).
+    pub touched_bytes: f64,
+    /// Queries: the array size (bytes) of the read bandwidth their data fit in (the smallest of
+    /// [`super::limits::read_sizes`] at least `touched_bytes`); the `read_*` limits: their array
+    /// size.
     pub level_bytes: f64,
     /// Queries: `gb_per_s` over that read bandwidth (filled when the tables are made).
     pub level_ratio: f64,
@@ -153,15 +156,17 @@ impl Row {
             bytes_read: nan,
             gb_per_s: nan,
             bw_ratio: nan,
+            touched_bytes: nan,
             level_bytes: nan,
             level_ratio: nan,
         }
     }
 
-    /// This query row with `bytes` read per query.
-    fn reading(mut self, bytes: f64) -> Row {
+    /// This query row with `bytes` read per query, over `poses` poses of a map of `map_bytes`.
+    fn reading(mut self, bytes: f64, poses: usize, map_bytes: f64) -> Row {
         self.bytes_read = bytes;
         self.gb_per_s = bytes / self.median_us / 1e3;
+        self.touched_bytes = (bytes * poses as f64).min(map_bytes);
         self
     }
 }
@@ -191,11 +196,12 @@ pub fn point_cloud(s: &Setup) -> Result<Vec<Row>> {
         ..Row::limits_free()
     }];
     let read = point_cloud_query_bytes(s.landmarks.len());
+    let n = s.poses.len();
     let t = time_queries(&s.poses, s.reps, |p| fim00(&s.pc, p));
-    rows.push(query_row("PC", "fim", t, s.reps).reading(read));
+    rows.push(query_row("PC", "fim", t, s.reps).reading(read, n, read));
     for m in [Metric::Det, Metric::MinEig, Metric::Trace] {
         let t = time_queries(&s.poses, s.reps, |p| ev(m, &s.pc, p));
-        rows.push(query_row("PC", m.name(), t, s.reps).reading(read));
+        rows.push(query_row("PC", m.name(), t, s.reps).reading(read, n, read));
     }
     Ok(rows)
 }
@@ -243,16 +249,20 @@ pub fn field(map: &str, s: &Setup) -> Result<Vec<Row>> {
     let tri = field.at(QueryAt::Trilinear);
     if name.kind() == Some(FactorKind::Information) {
         let t = time_queries(&s.poses, s.reps, |p| fim00(&near, p));
-        rows.push(query_row(map, "fim", t, s.reps).reading(read(false)));
+        rows.push(query_row(map, "fim", t, s.reps).reading(read(false), s.poses.len(), bytes));
         for m in [Metric::Det, Metric::MinEig] {
             let t = time_queries(&s.poses, s.reps, |p| ev(m, &tri, p));
-            rows.push(query_row(map, m.name(), t, s.reps).reading(read(true)));
+            rows.push(query_row(map, m.name(), t, s.reps).reading(
+                read(true),
+                s.poses.len(),
+                bytes,
+            ));
         }
     }
     let t = time_queries(&s.poses, s.reps, |p| ev(Metric::Trace, &tri, p));
-    rows.push(query_row(map, "trace", t, s.reps).reading(read(true)));
+    rows.push(query_row(map, "trace", t, s.reps).reading(read(true), s.poses.len(), bytes));
     let t = time_queries(&s.poses, s.reps, |p| ev(Metric::Trace, &near, p));
-    rows.push(query_row(map, TRACE_NEAREST, t, s.reps).reading(read(false)));
+    rows.push(query_row(map, TRACE_NEAREST, t, s.reps).reading(read(false), s.poses.len(), bytes));
     Ok(rows)
 }
 
@@ -312,7 +322,7 @@ pub fn limits(s: &Setup) -> Result<Vec<Row>> {
     let exp = exp_rate(4096, 2000, s.limit_passes);
     let elements = ((s.triad_mb * 1e6 / 24.0) as usize).max(1024);
     let triad = triad_gbs(elements, s.limit_passes);
-    let reads = super::limits::READ_SIZES.map(|b| {
+    let reads = super::limits::read_sizes().into_iter().map(|b| {
         let l = super::limits::read_gbs(b, 1 << 30, s.limit_passes);
         Row {
             gb_per_s: l.value,
@@ -357,11 +367,6 @@ pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
     let peak = limit("fma_peak", |r| r.gflops);
     let exp = limit("exp_rate", |r| r.exps_per_s);
     let bw = limit("triad", |r| r.gb_per_s);
-    let field_bytes = |map: &str| {
-        rows.iter()
-            .find(|r| r.map == map && r.stage == "build")
-            .map_or(f64::NAN, |r| r.bytes)
-    };
     // The smallest read array that holds the field (the largest if none does).
     let level = |bytes: f64| {
         let reads: Vec<&Row> = rows
@@ -388,7 +393,7 @@ pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
                 r.exp_ratio = r.exps_per_s / (exp * t);
             } else if r.stage == "query" {
                 r.bw_ratio = r.gb_per_s / bw;
-                if let Some((b, gbs)) = level(field_bytes(&r.map)) {
+                if let Some((b, gbs)) = level(r.touched_bytes) {
                     r.level_bytes = b;
                     r.level_ratio = r.gb_per_s / gbs;
                 }
