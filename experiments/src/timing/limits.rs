@@ -121,45 +121,58 @@ pub fn triad_gbs(n: usize, passes: usize) -> Limit {
     })
 }
 
-/// The array sizes of the read bandwidths where the machine does not say its caches (bytes): one
-/// in each cache level of a current x86 core and one far beyond (memory).
-pub const READ_SIZES: [usize; 4] = [16 << 10, 256 << 10, 8 << 20, 768 << 20];
+/// A level of the memory hierarchy whose read bandwidth is measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadLevel {
+    /// `read_l1`, `read_l2`, `read_l3`, `read_mem`.
+    pub name: String,
+    /// What it holds (bytes; memory: the array).
+    pub capacity: usize,
+    /// The array read (bytes): half the capacity of a cache, 768 MB for memory.
+    pub array: usize,
+}
 
-/// The array sizes of the read bandwidths (bytes): half of each data cache level of CPU 0 as
-/// Linux reports them (`/sys/devices/system/cpu/cpu0/cache/index*/`), then 768 MB (memory);
-/// [`READ_SIZES`] where they cannot be read.
-pub fn read_sizes() -> Vec<usize> {
+/// The caches assumed where the machine does not say (bytes): L1 32 KB, L2 512 KB, L3 16 MB.
+const DEFAULT_CACHES: [usize; 3] = [32 << 10, 512 << 10, 16 << 20];
+
+/// The levels whose read bandwidth is measured: each data cache of CPU 0 as Linux reports it
+/// (`/sys/devices/system/cpu/cpu0/cache/index*/`; [`DEFAULT_CACHES`] where it cannot be read),
+/// read over half its size, then memory over 768 MB.
+pub fn read_levels() -> Vec<ReadLevel> {
     let dir = std::path::Path::new("/sys/devices/system/cpu/cpu0/cache");
-    let mut levels: Vec<(u32, usize)> = (0..8)
+    let mut caches: Vec<(u32, usize)> = (0..8)
         .filter_map(|i| {
             let f = |name: &str| std::fs::read_to_string(dir.join(format!("index{i}/{name}"))).ok();
-            let kind = f("type")?;
-            if kind.trim() == "Instruction" {
+            if f("type")?.trim() == "Instruction" {
                 return None;
             }
             let level: u32 = f("level")?.trim().parse().ok()?;
-            let size = f("size")?;
-            let kb: usize = size.trim().strip_suffix('K')?.parse().ok()?;
+            let kb: usize = f("size")?.trim().strip_suffix('K')?.parse().ok()?;
             Some((level, kb << 10))
         })
         .collect();
-    levels.sort();
-    levels.dedup_by_key(|l| l.0);
-    if levels.len() < 2 {
-        return READ_SIZES.to_vec();
-    }
-    let mut sizes: Vec<usize> = levels.iter().map(|l| l.1 / 2).collect();
-    sizes.push(768 << 20);
-    sizes
-}
-
-/// The name of the read limit over `bytes` (`read_16k`, `read_256k`, `read_8m`, `read_768m`).
-pub fn read_name(bytes: usize) -> String {
-    if bytes >= 1 << 20 {
-        format!("read_{}m", bytes >> 20)
+    caches.sort();
+    caches.dedup_by_key(|l| l.0);
+    let sizes: Vec<usize> = if caches.len() >= 2 {
+        caches.iter().map(|l| l.1).collect()
     } else {
-        format!("read_{}k", bytes >> 10)
-    }
+        DEFAULT_CACHES.to_vec()
+    };
+    let mut out: Vec<ReadLevel> = sizes
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| ReadLevel {
+            name: format!("read_l{}", i + 1),
+            capacity: c,
+            array: c / 2,
+        })
+        .collect();
+    out.push(ReadLevel {
+        name: "read_mem".into(),
+        capacity: 768 << 20,
+        array: 768 << 20,
+    });
+    out
 }
 
 /// Independent partial sums of [`read_gbs`] (four AVX-512 registers: enough that the adds'
@@ -204,13 +217,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn read_limits_are_named_by_their_size() {
-        let names: Vec<String> = READ_SIZES.iter().map(|&b| read_name(b)).collect();
-        assert_eq!(names, ["read_16k", "read_256k", "read_8m", "read_768m"]);
-        // Ascending, ending in memory, whatever the machine says.
-        let sizes = read_sizes();
-        assert!(sizes.windows(2).all(|w| w[0] < w[1]), "{sizes:?}");
-        assert_eq!(sizes.last(), Some(&(768 << 20)));
+    fn read_levels_ascend_to_memory_and_read_half_of_each_cache() {
+        let levels = read_levels();
+        assert!(levels.len() >= 3, "{levels:?}");
+        assert!(
+            levels.windows(2).all(|w| w[0].capacity < w[1].capacity),
+            "{levels:?}"
+        );
+        let last = levels.last().expect("memory");
+        assert_eq!((last.name.as_str(), last.array), ("read_mem", 768 << 20));
+        for l in &levels[..levels.len() - 1] {
+            assert_eq!(l.array * 2, l.capacity);
+        }
+        assert_eq!(levels[0].name, "read_l1");
         // The wide sum adds every element: 1 + 2 + ... + 64.
         let v: Vec<f64> = (1..=64).map(f64::from).collect();
         assert_eq!(sum_wide(&v), 2080.0);

@@ -133,13 +133,21 @@ fn reads_line(rows: &[Row]) -> String {
     let reads: Vec<String> = rows
         .iter()
         .filter(|r| r.map == super::run::LIMITS && r.metric.starts_with("read_"))
-        .map(|r| format!("{} {} GB/s", r.metric, format_number(r.gb_per_s, 2)))
+        .map(|r| {
+            format!(
+                "{} ({} MB, read over {} MB) {} GB/s",
+                r.metric,
+                format_number(r.level_bytes / 1048576.0, 3),
+                format_number(r.bytes_read / 1048576.0, 3),
+                format_number(r.gb_per_s, 2)
+            )
+        })
         .collect();
     if reads.is_empty() {
         return String::new();
     }
     format!(
-        "\nRead bandwidth on one core by the size of the array read (the cache level that holds it): {}. Each query below is set against the smallest array that holds what its timed poses touch (the poses times the bytes one query reads, at most the whole field).\n",
+        "\nRead bandwidth on one core by the size of the array read (the cache level that holds it): {}. Each query below is set against the smallest level that holds what its timed poses touch (the poses times the bytes one query reads, at most the whole field).\n",
         reads.join(", ")
     )
 }
@@ -179,13 +187,13 @@ pub fn limits_table(rows: &[Row]) -> String {
     md.push_str(&phases_table(rows));
     md.push_str(&reads_line(rows));
     md.push_str(
-        "\n| map | query | bytes read | GB/s | / triad bandwidth | field in | / that read bandwidth |\n|---|---|---|---|---|---|---|\n",
+        "\n| map | query | bytes read | GB/s | / triad bandwidth | data in | / that read bandwidth |\n|---|---|---|---|---|---|---|\n",
     );
     for r in rows.iter().filter(|r| r.stage == "query") {
-        let level = if r.level_bytes.is_finite() {
-            super::limits::read_name(r.level_bytes as usize)
+        let level = if r.level.is_empty() {
+            "-"
         } else {
-            "-".into()
+            r.level.as_str()
         };
         md.push_str(&format!(
             "| {} | {} | {} | {} | {} | {level} | {} |\n",

@@ -30,9 +30,10 @@ impl Experiment for Timing {
     const NAME: &'static str = "timing";
     /// 2: each field's build phases on one thread (stage `phase`); 3: the trace query at the
     /// nearest lattice point, and the read bandwidth of each cache level beside each query; 4: that
-    /// bandwidth read with 32 partial sums; 5: at half of each cache level's size, and each
-    /// query set against the level that holds the bytes its timed poses touch.
-    const REVISION: u32 = 5;
+    /// bandwidth read with 32 partial sums; 5: per cache level (half its size read), each query
+    /// set against the level that holds the bytes its timed poses touch; 6: the levels named by
+    /// their cache (`read_l1` ... `read_mem`), classified by capacity.
+    const REVISION: u32 = 6;
     const CASE_LISTS: &'static [&'static str] = &["maps"];
     const PARALLEL: bool = false;
     type Config = Config;

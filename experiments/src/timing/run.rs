@@ -57,10 +57,11 @@ pub struct Row {
     /// Queries: the bytes the timed poses touch (the poses times `bytes_read`, or the whole
     /// field or point cloud if smaller).
     pub touched_bytes: f64,
-    /// Queries: the array size (bytes) of the read bandwidth their data fit in (the smallest of
-    /// [`super::limits::read_sizes`] at least `touched_bytes`); the `read_*` limits: their array
-    /// size.
+    /// The `read_*` limits: their level's capacity (bytes; `bytes_read` is the array read).
     pub level_bytes: f64,
+    /// Queries: the level whose read bandwidth they are set against (`read_l3`: the smallest of
+    /// [`super::limits::read_levels`] holding `touched_bytes`).
+    pub level: String,
     /// Queries: `gb_per_s` over that read bandwidth (filled when the tables are made).
     pub level_ratio: f64,
 }
@@ -158,6 +159,7 @@ impl Row {
             bw_ratio: nan,
             touched_bytes: nan,
             level_bytes: nan,
+            level: String::new(),
             level_ratio: nan,
         }
     }
@@ -322,13 +324,13 @@ pub fn limits(s: &Setup) -> Result<Vec<Row>> {
     let exp = exp_rate(4096, 2000, s.limit_passes);
     let elements = ((s.triad_mb * 1e6 / 24.0) as usize).max(1024);
     let triad = triad_gbs(elements, s.limit_passes);
-    let reads = super::limits::read_sizes().into_iter().map(|b| {
-        let l = super::limits::read_gbs(b, 1 << 30, s.limit_passes);
+    let reads = super::limits::read_levels().into_iter().map(|level| {
+        let l = super::limits::read_gbs(level.array, 1 << 30, s.limit_passes);
         Row {
             gb_per_s: l.value,
-            bytes_read: b as f64,
-            level_bytes: b as f64,
-            ..row(&super::limits::read_name(b), l)
+            bytes_read: level.array as f64,
+            level_bytes: level.capacity as f64,
+            ..row(&level.name, l)
         }
     });
     let mut out = vec![
@@ -367,7 +369,7 @@ pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
     let peak = limit("fma_peak", |r| r.gflops);
     let exp = limit("exp_rate", |r| r.exps_per_s);
     let bw = limit("triad", |r| r.gb_per_s);
-    // The smallest read array that holds the field (the largest if none does).
+    // The smallest level that holds what the queries touch (memory if none does).
     let level = |bytes: f64| {
         let reads: Vec<&Row> = rows
             .iter()
@@ -382,7 +384,7 @@ pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
                     .iter()
                     .max_by(|a, b| a.level_bytes.total_cmp(&b.level_bytes))
             })
-            .map(|r| (r.level_bytes, r.gb_per_s))
+            .map(|r| (r.metric.clone(), r.gb_per_s))
     };
     rows.iter()
         .map(|r| {
@@ -393,8 +395,8 @@ pub fn with_ratios(rows: &[Row]) -> Vec<Row> {
                 r.exp_ratio = r.exps_per_s / (exp * t);
             } else if r.stage == "query" {
                 r.bw_ratio = r.gb_per_s / bw;
-                if let Some((b, gbs)) = level(r.touched_bytes) {
-                    r.level_bytes = b;
+                if let Some((name, gbs)) = level(r.touched_bytes) {
+                    r.level = name;
                     r.level_ratio = r.gb_per_s / gbs;
                 }
             }
