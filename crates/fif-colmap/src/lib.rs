@@ -27,6 +27,7 @@ pub mod mapping;
 pub mod matchability;
 pub mod python;
 pub mod register;
+pub mod register_cache;
 
 use std::path::Path;
 
@@ -44,6 +45,7 @@ pub use register::{
     Matcher, Registration, RegistrationOptions, Rejection, localize_views, pose_error,
     register_images,
 };
+pub use register_cache::{RegistrationCache, localize_views_cached};
 
 /// Opens the bridge with the located venv (seeded; COLMAP's log silenced).
 pub fn open(seed: u64) -> Result<Bridge> {

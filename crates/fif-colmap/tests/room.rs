@@ -416,3 +416,57 @@ fn a_missing_venv_is_one_clear_error() {
         "{msg}"
     );
 }
+
+#[test]
+fn cached_registrations_equal_fresh_ones_and_repeats_are_registered_once() {
+    let Some(m) = mapped() else { return };
+    let mut queries = good_queries();
+    queries.push(queries[0]);
+    let opts = options(Matcher::Tracks);
+    let camera = PinholeCamera::default();
+    let fresh = localize_views(
+        &m.bridge,
+        &m.model,
+        &m.scene,
+        &queries,
+        &camera,
+        &opts,
+        &fresh_dir("fif-colmap-room-cache-fresh"),
+        &|_, _| {},
+    )
+    .unwrap();
+    let cache = fif_colmap::RegistrationCache::new(fresh_dir("fif-colmap-room-cache"));
+    let dir = fresh_dir("fif-colmap-room-cache-views");
+    let run = || {
+        fif_colmap::localize_views_cached(
+            &m.bridge, &m.model, &m.scene, "room-5", &queries, &camera, &opts, &dir, &cache,
+        )
+        .unwrap()
+    };
+    let (first, reused) = run();
+    assert_eq!(reused, 1, "the repeated view is registered once");
+    let (second, reused) = run();
+    assert_eq!(reused, queries.len(), "every view from the cache");
+    for (k, (a, b)) in fresh.iter().zip(&first).enumerate() {
+        // The outcome is the fresh one, to the bit (the time is the call's own).
+        assert_eq!(
+            (
+                a.num_features,
+                a.num_matches,
+                a.num_inliers,
+                a.rejected_by,
+                a.estimate
+            ),
+            (
+                b.num_features,
+                b.num_matches,
+                b.num_inliers,
+                b.rejected_by,
+                b.estimate
+            ),
+            "view {k}"
+        );
+        assert_eq!(a.position_error_m.to_bits(), b.position_error_m.to_bits());
+    }
+    assert_eq!(format!("{first:?}"), format!("{second:?}"));
+}

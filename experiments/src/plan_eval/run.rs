@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use fif_colmap::{
-    Bridge, LandmarkFilter, Registration, RegistrationOptions, SfmModel, localize_views,
+    Bridge, LandmarkFilter, Registration, RegistrationCache, RegistrationOptions, SfmModel,
+    localize_views_cached,
 };
 use fif_core::{PinholeCamera, Pose};
 use fif_scene::Scene;
@@ -185,17 +186,27 @@ pub fn register(
         .bridge
         .lock()
         .map_err(|_| err("the COLMAP bridge is poisoned"))?;
-    localize_views(
+    // A view registered before (same model, scene, options and pose, to the bit) is read back.
+    let cache = RegistrationCache::new(setup.layout.cache("registrations"));
+    let (regs, reused) = localize_views_cached(
         &bridge,
         model,
         scene,
+        &format!("warehouse-{condition}-{}", config.scene_seed),
         poses,
         &PinholeCamera::default(),
         opts,
         &scratch.0,
-        &|_, _| {},
+        &cache,
     )
-    .map_err(|e| err(format!("{what}: {e}")))
+    .map_err(|e| err(format!("{what}: {e}")))?;
+    if reused > 0 {
+        println!(
+            "  {what}: {reused} of {} views from the registration cache",
+            poses.len()
+        );
+    }
+    Ok(regs)
 }
 
 /// Localizes the views of `case`.
