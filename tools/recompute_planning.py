@@ -16,6 +16,9 @@ It checks:
    within Monte-Carlo error: the committed range over the plan's seeds widened by a tolerance).
 3. Every cell of `results/planning/failure_rates.csv` (views pooled over a cell's runs): the rate
    exactly.
+4. The views the registration cache saves: the planned views (each run's pose file at
+   plan_eval's strides) that repeat an earlier one of the same condition and landmark set to the
+   bit, against the README's sentence.
 
 The rules are the plan's (`experiments/config/planning_analysis.toml`): a problem is (setting,
 landmark set, seed), resampled within its stratum (setting and set; the random trajectory pairs of
@@ -202,12 +205,43 @@ def check_cells():
     return bad
 
 
+def plan_eval_strides():
+    """plan_eval's strides: (RRT* runs, trajectories, random pairs) from its config."""
+    text = (ROOT / "experiments/config/plan_eval.toml").read_text()
+    get = lambda k: int(next(l.split("=")[1] for l in text.splitlines() if l.startswith(k + " ")))
+    if "trajopt_stride_of = {}" not in text:
+        raise SystemExit("plan_eval.toml sets a per-condition stride: extend check_repeats")
+    return get("rrt_stride"), get("trajopt_stride"), get("random_stride")
+
+
+def check_repeats():
+    rrt_s, traj_s, random_s = plan_eval_strides()
+    total, distinct = defaultdict(int), defaultdict(set)
+    for exp, name in (("rrt", "path_poses.csv"), ("trajopt", "traj_poses.csv")):
+        for f in sorted((RESULTS / "planning" / exp).rglob(name)):
+            rel = f.parent.relative_to(RESULTS / "planning" / exp).parts
+            cond, parts = ("paper-like", rel[1:]) if rel[0] == "paper-like" else ("dense", rel)
+            config, lset = parts[0], parts[1]
+            stride = rrt_s if exp == "rrt" else (random_s if config.startswith("random") else traj_s)
+            with open(f, newline="") as fh:
+                poses = list(csv.reader(fh))[1:]
+            for i, p in enumerate(poses):
+                if i % stride == 0:
+                    total[(cond, lset)] += 1
+                    distinct[(cond, lset)].add(tuple(p))
+    n, u = sum(total.values()), sum(len(v) for v in distinct.values())
+    print(f"planned views: {n}, distinct per condition and set: {u}, repeats: {n - u}")
+    readme = (ROOT / "README.md").read_text().replace("\n", " ")
+    sentence = f"Of the {n:,} planned views of the committed protocol, {n - u:,}"
+    return [] if sentence in readme else [f"README lacks '{sentence}'"]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--resamples", type=int, default=4000)
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
-    bad = check_landmarks() + check_claims(a.resamples, a.seed) + check_cells()
+    bad = check_landmarks() + check_claims(a.resamples, a.seed) + check_cells() + check_repeats()
     if bad:
         print(f"{len(bad)} disagreements:\n  " + "\n  ".join(bad))
         sys.exit(1)
