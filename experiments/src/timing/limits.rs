@@ -136,8 +136,8 @@ pub struct ReadLevel {
 const DEFAULT_CACHES: [usize; 3] = [32 << 10, 512 << 10, 16 << 20];
 
 /// The levels whose read bandwidth is measured: each data cache of CPU 0 as Linux reports it
-/// (`/sys/devices/system/cpu/cpu0/cache/index*/`; [`DEFAULT_CACHES`] where it cannot be read),
-/// read over half its size, then memory over 768 MB.
+/// (`/sys/devices/system/cpu/cpu0/cache/index*/`; L1 32 KB, L2 512 KB, L3 16 MB where it
+/// cannot be read), read over half its size, then memory over 768 MB.
 pub fn read_levels() -> Vec<ReadLevel> {
     let dir = std::path::Path::new("/sys/devices/system/cpu/cpu0/cache");
     let mut caches: Vec<(u32, usize)> = (0..8)
@@ -191,7 +191,7 @@ fn sum_wide(v: &[f64]) -> f64 {
     acc.iter().sum()
 }
 
-/// The single-core read bandwidth (GB/s) of summing an array of `bytes` bytes ([`sum_wide`],
+/// The single-core read bandwidth (GB/s) of summing an array of `bytes` bytes (32 partial sums,
 /// vectorised), repeated until about `total` bytes are read per pass: the bandwidth of the cache
 /// level (or memory) that holds it, what a query reading its lattice points can reach.
 pub fn read_gbs(bytes: usize, total: usize, passes: usize) -> Limit {

@@ -105,6 +105,15 @@ mod tests {
     use crate::visibility::QuadraticVisibility;
     use crate::{AllLandmarks, GpVisibility, Vector3};
 
+    /// A clock behind a trait object (so that one closure serves every clock).
+    struct Dyn<'a>(&'a mut dyn PhaseClock);
+
+    impl PhaseClock for Dyn<'_> {
+        fn lap(&mut self, phase: Phase) {
+            self.0.lap(phase);
+        }
+    }
+
     /// Records the order of the laps.
     struct Order(Vec<Phase>);
 
@@ -139,35 +148,28 @@ mod tests {
                 let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
                 let mut s = FactorScratch::new(model, lm.len());
                 positional_factor(model, kind, &t, &lm, &AllLandmarks, 1.0, &mut s, &mut a);
+                let clocked =
+                    |b: &mut Vec<f64>, s: &mut FactorScratch, clock: &mut dyn PhaseClock| {
+                        positional_factor_clocked(
+                            model,
+                            kind,
+                            &t,
+                            &lm,
+                            &AllLandmarks,
+                            1.0,
+                            s,
+                            b,
+                            &mut Dyn(clock),
+                        )
+                    };
                 let mut order = Order(Vec::new());
-                positional_factor_clocked(
-                    model,
-                    kind,
-                    &t,
-                    &lm,
-                    &AllLandmarks,
-                    1.0,
-                    &mut s,
-                    &mut b,
-                    &mut order,
-                );
+                clocked(&mut b, &mut s, &mut order);
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(&a), bits(&b), "{} {kind:?}", model.name());
                 assert_eq!(order.0.first(), Some(&Phase::Select));
                 assert_eq!(order.0.last(), Some(&Phase::Map));
                 assert!(order.0.contains(&Phase::Samples) && order.0.contains(&Phase::Product));
-                let mut none = NoClock;
-                positional_factor_clocked(
-                    model,
-                    kind,
-                    &t,
-                    &lm,
-                    &AllLandmarks,
-                    1.0,
-                    &mut s,
-                    &mut b,
-                    &mut none,
-                );
+                clocked(&mut b, &mut s, &mut NoClock);
                 assert_eq!(bits(&a), bits(&b));
             }
         }
