@@ -8,6 +8,7 @@
 //! estimate comes back to the last bit), written atomically; a file that does not parse is
 //! recomputed, not trusted.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use fif_core::{PinholeCamera, Pose, Vector3};
@@ -194,36 +195,32 @@ pub fn localize_views_cached(
             )
         })
         .collect();
-    let mut out: Vec<Option<Registration>> = keys.iter().map(|k| cache.load(k)).collect();
-    // The first view of each missing key is computed; its repeats copy it.
+    let mut known: HashMap<&str, Registration> = HashMap::new();
+    // The first view of each key neither stored nor seen is computed; its repeats copy it.
     let mut todo: Vec<usize> = Vec::new();
     for (i, k) in keys.iter().enumerate() {
-        if out[i].is_none() && !todo.iter().any(|&j| &keys[j] == k) {
-            todo.push(i);
+        if known.contains_key(k.as_str()) || todo.iter().any(|&j| keys[j] == *k) {
+            continue;
+        }
+        match cache.load(k) {
+            Some(r) => {
+                known.insert(k, r);
+            }
+            None => todo.push(i),
         }
     }
-    let fresh = if todo.is_empty() {
-        Vec::new()
-    } else {
+    if !todo.is_empty() {
         let p: Vec<Pose> = todo.iter().map(|&i| poses[i]).collect();
-        localize_views(bridge, model, scene, &p, camera, opts, dir, &|_, _| {})?
-    };
-    for (&i, r) in todo.iter().zip(&fresh) {
-        cache.store(&keys[i], r)?;
-        out[i] = Some(r.clone());
+        let fresh = localize_views(bridge, model, scene, &p, camera, opts, dir, &|_, _| {})?;
+        for (&i, r) in todo.iter().zip(fresh) {
+            cache.store(&keys[i], &r)?;
+            known.insert(&keys[i], r);
+        }
     }
     let computed = todo.len();
     let regs = keys
         .iter()
-        .enumerate()
-        .map(|(i, k)| {
-            out[i].clone().or_else(|| {
-                todo.iter()
-                    .zip(&fresh)
-                    .find(|(j, _)| &keys[**j] == k)
-                    .map(|(_, r)| r.clone())
-            })
-        })
+        .map(|k| known.get(k.as_str()).cloned())
         .collect::<Option<Vec<Registration>>>()
         .ok_or_else(|| io_err(dir, "a view was neither cached nor registered"))?;
     Ok((regs, poses.len() - computed))

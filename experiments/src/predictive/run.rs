@@ -110,6 +110,7 @@ pub struct Setup {
     worlds: Worlds,
     layout: Layout,
     registration: OnceLock<std::result::Result<plan_eval::Setup, String>>,
+    fits: OnceLock<std::result::Result<Vec<MatchabilityRow>, String>>,
 }
 
 impl Setup {
@@ -130,6 +131,7 @@ impl Setup {
             variants,
             layout: layout.clone(),
             registration: OnceLock::new(),
+            fits: OnceLock::new(),
         })
     }
 
@@ -171,8 +173,15 @@ pub struct MatchabilityRow {
 
 impl Setup {
     /// The matchability of every condition and landmark set of `config` (learned from the
-    /// tracks, without building any map).
+    /// tracks, without building any map; once per set-up: the tables and the page share it).
     pub fn matchability_rows(&self, config: &Config) -> Result<Vec<MatchabilityRow>> {
+        self.fits
+            .get_or_init(|| self.learn_matchability(config).map_err(|e| e.to_string()))
+            .clone()
+            .map_err(err)
+    }
+
+    fn learn_matchability(&self, config: &Config) -> Result<Vec<MatchabilityRow>> {
         let mut out = Vec::new();
         for c in &config.conditions {
             for l in &config.landmark_sets {

@@ -150,6 +150,9 @@ pub struct GpVisibility {
     lt_rows: Vec<f64>,
     /// `1 / L_ii`.
     inv_diag: Vec<f64>,
+    /// Whether the samples' sigmoids take their reciprocal by Newton's iteration (decided once,
+    /// for the CPU it runs on: [`crate::simd::division_is_cheap`]).
+    newton: bool,
     cos_alpha: f64,
     inv_2l2: f64,
 }
@@ -229,6 +232,7 @@ impl GpVisibility {
             l_rows,
             lt_rows,
             inv_diag,
+            newton: !crate::simd::division_is_cheap(),
             inv_2l2,
         })
     }
@@ -428,7 +432,7 @@ impl VisibilityApprox for GpVisibility {
         let l = ux.len();
         let (uy, uz) = (&uy[..l], &uz[..l]);
         let (k_s, ca) = (self.params.k_s, self.cos_alpha);
-        let newton = !crate::simd::division_is_cheap();
+        let newton = self.newton;
         crate::simd::dispatch_fma(
             #[inline(always)]
             |fma| {
