@@ -129,8 +129,18 @@ pub fn check_bytes(what: &str, count: usize, each: usize, budget: Option<usize>)
     Ok(bytes)
 }
 
-/// A vector of `n` default values, allocated fallibly: an allocation failure is an error naming
-/// `what`, not an abort.
+/// An empty vector with room for `n` values, allocated fallibly: an allocation failure is an
+/// error naming `what` ([`FifError::OutOfMemory`]), not an abort.
+pub fn try_with_capacity<T>(what: &str, n: usize) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| FifError::OutOfMemory {
+        what: what.into(),
+        bytes: n.saturating_mul(std::mem::size_of::<T>()),
+    })?;
+    Ok(v)
+}
+
+/// `n` default values, the allocation fallible ([`try_with_capacity`]).
 pub fn try_vec<T: Clone + Default>(what: &str, n: usize) -> Result<Vec<T>> {
     let mut v = Vec::new();
     v.try_reserve_exact(n).map_err(|_| FifError::OutOfMemory {
@@ -165,6 +175,13 @@ mod tests {
     #[test]
     fn try_vec_refuses_an_impossible_allocation() {
         assert!(try_vec::<f64>("huge", usize::MAX / 8).is_err());
+        let e = try_with_capacity::<f64>("poses of the batch", usize::MAX / 16).unwrap_err();
+        assert!(
+            matches!(&e, FifError::OutOfMemory { what, .. } if what == "poses of the batch"),
+            "{e}"
+        );
+        let v = try_with_capacity::<u8>("small", 10).unwrap();
+        assert!(v.is_empty() && v.capacity() >= 10);
         assert_eq!(try_vec::<f64>("small", 3).unwrap(), vec![0.0; 3]);
     }
 }

@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::args::{Degenerate, Outside, Policy};
-use crate::errors::value_error;
+use crate::errors::{to_py, value_error};
 use crate::interrupt::interruptible;
 
 /// A map as a query reaches it.
@@ -89,31 +89,43 @@ pub fn batch<S: Source>(
     policy: Policy,
     one: RowFn<'_>,
 ) -> PyResult<Vec<f64>> {
+    // The results are allocated once, fallibly (a MemoryError, not an abort); the per-pose rows
+    // live only for one chunk of poses at a time.
+    let n = poses.len().checked_mul(k).ok_or_else(|| {
+        to_py(FifError::OutOfMemory {
+            what: "the batch's results".into(),
+            bytes: usize::MAX,
+        })
+    })?;
     let cancel = AtomicBool::new(false);
-    let rows = if poses.len() < fif_core::batch::PARALLEL_MIN_POSES {
-        py.detach(|| {
-            src.run(|m| fif_core::batch::map_poses(m, poses, |m, p| row_of(m, p, k, one)))
-        })?
-    } else {
-        interruptible(py, &cancel, || {
-            src.run(|m| {
-                fif_core::batch::map_poses(m, poses, |m, p| {
-                    if cancel.load(Ordering::Relaxed) {
-                        return Err(FifError::Cancelled {
-                            what: "the batch".into(),
-                        });
-                    }
-                    row_of(m, p, k, one)
-                })
-            })
-        })?
+    let work = |m: &(dyn InformationMap + Sync)| -> PyResult<Vec<f64>> {
+        let mut out =
+            fif_core::limits::try_with_capacity::<f64>("the batch's results", n).map_err(to_py)?;
+        for (c, chunk) in poses.chunks(BATCH_CHUNK).enumerate() {
+            let rows = fif_core::batch::map_poses(m, chunk, |m, p| {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(FifError::Cancelled {
+                        what: "the batch".into(),
+                    });
+                }
+                row_of(m, p, k, one)
+            });
+            for (i, r) in rows.into_iter().enumerate() {
+                push_answer(&mut out, Some(c * BATCH_CHUNK + i), r, k, policy)?;
+            }
+        }
+        Ok(out)
     };
-    let mut out = Vec::with_capacity(poses.len() * k);
-    for (i, r) in rows.into_iter().enumerate() {
-        push_answer(&mut out, Some(i), r, k, policy)?;
+    if poses.len() < fif_core::batch::PARALLEL_MIN_POSES {
+        py.detach(|| src.run(work))?
+    } else {
+        interruptible(py, &cancel, || src.run(work))?
     }
-    Ok(out)
 }
+
+/// Poses per chunk of a batch: the per-pose rows of one chunk at a time (at most 64 Ki poses,
+/// 20 MB for FIMs) beside the results.
+const BATCH_CHUNK: usize = 1 << 16;
 
 /// `f` on the map: at once with the GIL held if no update holds the map, else after waiting for
 /// it with the GIL released.

@@ -1,9 +1,10 @@
 //! Errors across the boundary: the core's errors become Python exceptions with the CLI's
 //! messages (`FieldFileError` for malformed field files, `FileNotFoundError` for missing files,
-//! `ValueError` for everything else about the input). Nothing panics across the boundary.
+//! `MemoryError` for an allocation the machine refuses, `ValueError` for everything else about
+//! the input). Nothing panics across the boundary.
 
 use fif_core::FifError;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyMemoryError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 
 pyo3::create_exception!(
@@ -21,6 +22,7 @@ pub fn to_py(e: FifError) -> PyErr {
             PyFileNotFoundError::new_err(e.to_string())
         }
         FifError::Io { .. } => PyOSError::new_err(e.to_string()),
+        FifError::OutOfMemory { .. } => PyMemoryError::new_err(e.to_string()),
         _ => PyValueError::new_err(e.to_string()),
     }
 }

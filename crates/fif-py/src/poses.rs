@@ -13,23 +13,28 @@ const ORTHONORMAL_TOLERANCE: f64 = 1e-6;
 
 /// Poses from the contiguous float64 buffer `data` of shape `shape`.
 pub fn poses_from(data: &[f64], shape: &[usize]) -> PyResult<Vec<Pose>> {
+    let out = |m: usize| fif_core::limits::try_with_capacity::<Pose>("poses", m).map_err(to_py);
     match shape {
-        [_, 7] => data
-            .chunks_exact(7)
-            .enumerate()
-            .map(|(i, r)| {
+        [m, 7] => {
+            let mut v = out(*m)?;
+            for (i, r) in data.chunks_exact(7).enumerate() {
                 let t = [r[0], r[1], r[2]];
                 fif_core::limits::check_position(&format!("poses row {i}"), &Vector3::from(t))
                     .map_err(to_py)?;
-                Pose::from_quaternion(t, [r[3], r[4], r[5], r[6]])
-                    .map_err(|e| value_error(format!("poses row {i}: {e}")))
-            })
-            .collect(),
-        [_, 4, 4] => data
-            .chunks_exact(16)
-            .enumerate()
-            .map(|(i, m)| matrix_pose(i, m))
-            .collect(),
+                v.push(
+                    Pose::from_quaternion(t, [r[3], r[4], r[5], r[6]])
+                        .map_err(|e| value_error(format!("poses row {i}: {e}")))?,
+                );
+            }
+            Ok(v)
+        }
+        [m, 4, 4] => {
+            let mut v = out(*m)?;
+            for (i, r) in data.chunks_exact(16).enumerate() {
+                v.push(matrix_pose(i, r)?);
+            }
+            Ok(v)
+        }
         _ => Err(value_error(format!(
             "poses must have shape (M, 7) [tx, ty, tz, qw, qx, qy, qz] or (M, 4, 4), got {shape:?}"
         ))),

@@ -75,3 +75,39 @@ def test_a_view_cone_without_view_directions_is_refused(landmarks, poses):
     # The cone is applied: a narrower one admits fewer landmarks, so less information.
     a, b = narrow.metric(poses, "trace"), wide.metric(poses, "trace")
     assert np.all(a <= b + 1e-12) and np.any(a < b)
+
+
+_MEMORY_SCRIPT = r"""
+import resource, sys
+import numpy as np
+import fif
+
+rng = np.random.default_rng(0)
+field = fif.Field.build(rng.uniform(-2, 2, (200, 3)), "quad:0.5",
+                        box_min=(-2, -2, -2), box_max=(2, 2, 2), res=1.0)
+m = 2_000_000
+poses = np.zeros((m, 7))
+poses[:, 3] = 1.0
+# Room for the poses as the library holds them (96 bytes each) and little more: the results of
+# an FIM batch (288 bytes a pose) cannot be allocated.
+vm = next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmSize:")) * 1024
+limit = vm + 96 * m + (200 << 20)
+resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+try:
+    field.fim(poses)
+except MemoryError as e:
+    print("MemoryError:", e)
+    sys.exit(0)
+print("no error")
+"""
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux's /proc")
+def test_a_batch_too_large_for_memory_raises_memory_error_not_an_abort(tmp_path):
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-c", _MEMORY_SCRIPT], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, f"exit {r.returncode}: {r.stdout} {r.stderr[-2000:]}"
+    assert "MemoryError:" in r.stdout and "batch's results" in r.stdout, r.stdout
