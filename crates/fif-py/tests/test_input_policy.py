@@ -88,6 +88,8 @@ field = fif.Field.build(rng.uniform(-2, 2, (200, 3)), "quad:0.5",
 m = 2_000_000
 poses = np.zeros((m, 7))
 poses[:, 3] = 1.0
+# A parallel batch first, so that the thread pool and its allocator arenas exist before the limit.
+field.fim(poses[:20_000])
 # Room for the poses as the library holds them (96 bytes each) and little more: the results of
 # an FIM batch (288 bytes a pose) cannot be allocated.
 vm = next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmSize:")) * 1024
