@@ -32,6 +32,33 @@ pub fn git_revision() -> String {
     }
 }
 
+/// The paths whose contents are the code that computes results: the crates, the experiments'
+/// sources and the locked dependency versions (configs and inputs are in the results' keys).
+pub const CODE_PATHS: [&str; 3] = ["crates", "experiments/src", "Cargo.lock"];
+
+/// Whether the working tree's code ([`CODE_PATHS`]) differs from that of `commit` (a
+/// [`git_revision`]): `Some(false)` when it is the same, `Some(true)` when it differs, `None`
+/// when git cannot tell (no repository, an unknown commit, or a `-dirty` one, whose code was
+/// never committed).
+pub fn code_differs(commit: &str) -> Option<bool> {
+    if commit.ends_with("-dirty") || commit == "unknown" {
+        return None;
+    }
+    let mut args = vec!["diff", "--quiet", commit, "--"];
+    args.extend(CODE_PATHS);
+    let status = std::process::Command::new("git")
+        .args(&args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .ok()?;
+    match status.code() {
+        Some(0) => Some(false),
+        Some(1) => Some(true),
+        _ => None,
+    }
+}
+
 /// A description of this machine: CPU model, logical CPUs, OS.
 pub fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
@@ -46,4 +73,24 @@ pub fn machine() -> String {
         .map(|n| n.get())
         .unwrap_or(1);
     format!("{cpu}, {n} logical CPUs, {}", std::env::consts::OS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn code_of_an_unknown_or_dirty_commit_cannot_be_told_apart() {
+        assert_eq!(code_differs("unknown"), None);
+        assert_eq!(code_differs("0123abc-dirty"), None);
+        assert_eq!(
+            code_differs("0000000000000000000000000000000000000000"),
+            None
+        );
+        // HEAD's code against the working tree: same or not, git can tell (the tests run in
+        // the repository).
+        if git_revision() != "unknown" {
+            assert!(code_differs("HEAD").is_some());
+        }
+    }
 }

@@ -36,9 +36,10 @@ pub struct Args {
     /// interpreter, such as the COLMAP registration; 1: in this process.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=64))]
     pub workers: u16,
-    /// Read the markers of cases computed at another revision of the experiment (stale) as
-    /// their results instead of rerunning them; `run.json` and the results page count them as
-    /// stale. Without it a stale case is rerun.
+    /// Read the markers of cases computed at another revision of the experiment, or by another
+    /// commit whose code (`crates/`, `experiments/src/`, `Cargo.lock`) differs from this tree's
+    /// or cannot be told apart (stale), as their results instead of rerunning them; `run.json`
+    /// and the results page count them as stale. Without it a stale case is rerun.
     #[arg(long)]
     pub keep_stale: bool,
     /// Compute nothing: make the tables and figures from the markers of runs under these output

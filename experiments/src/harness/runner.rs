@@ -57,6 +57,7 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
         shared: resume::shared_config(&loaded.toml, E::CASE_LISTS)?,
         run_id: args.run_id.clone().unwrap_or_else(new_run_id),
         commit: record.git_revision.clone(),
+        code: Default::default(),
         bar: crate::progress(chosen.len(), E::NAME),
     };
     if args.workers > 1 {
@@ -147,6 +148,9 @@ struct CaseRunner<'a, E: Experiment> {
     shared: String,
     run_id: String,
     commit: String,
+    /// Per computing commit of a resumed marker: whether its code differs from the working
+    /// tree's (asked of git once per commit).
+    code: std::sync::Mutex<std::collections::HashMap<String, bool>>,
     bar: indicatif::ProgressBar,
 }
 
@@ -190,7 +194,20 @@ impl<E: Experiment> CaseRunner<'_, E> {
         let id = &self.ids[k];
         match resume::load::<E::Row>(&self.state, id, key, E::REVISION) {
             resume::Lookup::Current(s) if s.stamp.run == self.run_id => Some((s, Source::Computed)),
-            resume::Lookup::Current(s) => Some((s, Source::Resumed)),
+            resume::Lookup::Current(s) if !self.other_code(&s.stamp.commit) => {
+                Some((s, Source::Resumed))
+            }
+            resume::Lookup::Current(s) if self.keep_stale => Some((s, Source::Stale)),
+            resume::Lookup::Current(s) => {
+                self.bar.println(format!(
+                    "{}: case {id}: computed by {}, whose code ({}) differs from this tree's or \
+                     cannot be told apart: rerun",
+                    E::NAME,
+                    s.stamp.commit,
+                    fif_report::provenance::CODE_PATHS.join(", ")
+                ));
+                None
+            }
             resume::Lookup::Stale(s) if self.keep_stale => Some((s, Source::Stale)),
             resume::Lookup::Stale(s) => {
                 self.bar.println(format!(
@@ -211,6 +228,18 @@ impl<E: Experiment> CaseRunner<'_, E> {
             }
             resume::Lookup::Missing => None,
         }
+    }
+
+    /// Whether a marker computed by `commit` came from other code than this tree's: its commit
+    /// differs and git says the code does, or cannot tell.
+    fn other_code(&self, commit: &str) -> bool {
+        if commit == self.commit {
+            return false;
+        }
+        let mut memo = self.code.lock().unwrap_or_else(|e| e.into_inner());
+        *memo
+            .entry(commit.to_string())
+            .or_insert_with(|| fif_report::provenance::code_differs(commit).unwrap_or(true))
     }
 
     /// Runs case `k` and stores its marker under `key`.
@@ -725,6 +754,48 @@ mod tests {
             fif_report::Table::read_parquet(&dir.path().join("out/results/toy/case_rows.parquet"))
                 .unwrap();
         assert_eq!(rows.str_column("case_id").unwrap(), ["c0", "c2"]);
+    }
+
+    /// A marker of the current revision computed by other code (another commit whose code git
+    /// cannot match to this tree's) is rerun, or with `--keep-stale` read and counted stale.
+    #[test]
+    fn a_marker_computed_by_other_code_is_rerun_or_counted_stale() {
+        let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+        let dir = TestDir::new("runner-other-code");
+        let cfg = "cases = [0, 2]\nscale = 1.0\n";
+        run_toy(&dir, cfg, None);
+        let state = dir.path().join("out/state/toy");
+        let cases = std::fs::read_to_string(dir.path().join("out/results/toy/cases.csv")).unwrap();
+        let key = cases
+            .lines()
+            .find(|l| l.starts_with("c2,"))
+            .and_then(|l| l.split(',').nth(1))
+            .unwrap()
+            .to_string();
+        let restamp = || {
+            let resume::Lookup::Current(s) = resume::load::<ToyRow>(&state, "c2", &key, 1) else {
+                panic!("c2's marker is current");
+            };
+            let stamp = resume::Stamp {
+                commit: "0000000000000000000000000000000000000000".into(),
+                run: "an-old-run".into(),
+                ..s.stamp
+            };
+            resume::store(&state, "c2", &key, &stamp, &s.rows).unwrap();
+        };
+        restamp();
+        let n = computed_by(|| {
+            assert_eq!(counts(&run_toy(&dir, cfg, None)), [2, 1, 1, 0]);
+        });
+        assert_eq!(n, 1, "only the case of the other code");
+        restamp();
+        let n = computed_by(|| run::<Toy<1>>(&args(&dir, cfg, None, true)).unwrap());
+        assert_eq!(n, 0);
+        assert_eq!(
+            counts(&run_json(&dir)),
+            [2, 0, 1, 1],
+            "read, and counted stale"
+        );
     }
 
     #[test]
