@@ -69,7 +69,11 @@ fn poses(root: &Path) -> Vec<Pose> {
     files.sort();
     files
         .iter()
-        .flat_map(|f| fif_sim::read_poses(f).unwrap())
+        // A run without a path has an empty poses file: no views.
+        .flat_map(|f| match fif_sim::read_poses(f) {
+            Err(fif_sim::FileError::Empty { .. }) => Vec::new(),
+            r => r.unwrap(),
+        })
         .take(VIEWS)
         .collect()
 }
