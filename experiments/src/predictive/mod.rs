@@ -106,38 +106,44 @@ impl Experiment for Predictive {
     }
 
     fn tables(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<TableOut>> {
-        let analysed = report::analyse(ctx.config, rows);
         let eps = thresholds(ctx.config, ctx.quick)?;
-        let mut out = vec![
-            TableOut::of("summary", &report::auc_rows(ctx.config, &analysed))?,
-            TableOut::of("claims", &report::claim_rows(ctx.config, &analysed))?,
-            TableOut::of("confusion", &report::confusion_rows(ctx.config, rows, &eps))?,
-        ];
+        let setup = ctx.setup()?;
+        let mut out = setup.with_analysed(ctx.config, rows, |analysed| {
+            Ok::<_, crate::harness::HarnessError>(vec![
+                TableOut::of("summary", &report::auc_rows(ctx.config, analysed))?,
+                TableOut::of("claims", &report::claim_rows(ctx.config, analysed))?,
+                TableOut::of("confusion", &report::confusion_rows(ctx.config, rows, &eps))?,
+            ])
+        })?;
         if ctx.config.tracks.is_some() {
-            let fits = ctx.setup()?.matchability_rows(ctx.config)?;
+            let fits = setup.matchability_rows(ctx.config)?;
             out.push(TableOut::of("matchability", &fits)?);
         }
         Ok(out)
     }
 
     fn figures(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<()> {
-        figures::draw(rows, &report::analyse(ctx.config, rows), ctx)
+        ctx.setup()?.with_analysed(ctx.config, rows, |analysed| {
+            figures::draw(rows, analysed, ctx)
+        })
     }
 
     fn documents(rows: &[Row], ctx: &Ctx<'_, Self>) -> Result<Vec<(String, String)>> {
-        let analysed = report::analyse(ctx.config, rows);
         let eps = thresholds(ctx.config, ctx.quick)?;
+        let setup = ctx.setup()?;
         let fits = match ctx.config.tracks {
-            Some(_) => ctx.setup()?.matchability_rows(ctx.config)?,
+            Some(_) => setup.matchability_rows(ctx.config)?,
             None => Vec::new(),
         };
-        let text = report::markdown(
-            ctx.config,
-            &report::auc_rows(ctx.config, &analysed),
-            &report::claim_rows(ctx.config, &analysed),
-            &report::confusion_rows(ctx.config, rows, &eps),
-            &fits,
-        );
+        let text = setup.with_analysed(ctx.config, rows, |analysed| {
+            report::markdown(
+                ctx.config,
+                &report::auc_rows(ctx.config, analysed),
+                &report::claim_rows(ctx.config, analysed),
+                &report::confusion_rows(ctx.config, rows, &eps),
+                &fits,
+            )
+        });
         Ok(vec![(SECTION_MD.to_string(), text)])
     }
 }

@@ -111,6 +111,9 @@ pub struct Setup {
     layout: Layout,
     registration: OnceLock<std::result::Result<plan_eval::Setup, String>>,
     fits: OnceLock<std::result::Result<Vec<MatchabilityRow>, String>>,
+    /// The statistics step of the rows the tables, figures and page are made from (the rows'
+    /// address and length: the harness passes the same rows to all three).
+    analysed: OnceLock<((usize, usize), Vec<super::report::Analysed>)>,
 }
 
 impl Setup {
@@ -132,6 +135,7 @@ impl Setup {
             layout: layout.clone(),
             registration: OnceLock::new(),
             fits: OnceLock::new(),
+            analysed: OnceLock::new(),
         })
     }
 
@@ -179,6 +183,25 @@ impl Setup {
             .get_or_init(|| self.learn_matchability(config).map_err(|e| e.to_string()))
             .clone()
             .map_err(err)
+    }
+
+    /// `f` of the statistics step of `rows` ([`super::report::analyse`], its bootstrap included),
+    /// computed once for the rows the tables, figures and page share.
+    pub(crate) fn with_analysed<T>(
+        &self,
+        config: &Config,
+        rows: &[Row],
+        f: impl FnOnce(&[super::report::Analysed]) -> T,
+    ) -> T {
+        let id = (rows.as_ptr() as usize, rows.len());
+        let (seen, a) = self
+            .analysed
+            .get_or_init(|| (id, super::report::analyse(config, rows)));
+        if *seen == id {
+            f(a)
+        } else {
+            f(&super::report::analyse(config, rows))
+        }
     }
 
     fn learn_matchability(&self, config: &Config) -> Result<Vec<MatchabilityRow>> {
