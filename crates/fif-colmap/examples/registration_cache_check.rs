@@ -151,6 +151,32 @@ fn main() {
         k.len()
     };
     let registered = a.iter().filter(|r| r.registered).count();
+    // Where B differs from A, and whether A itself gave one pose two outcomes.
+    let mut notes = String::new();
+    for (i, (p, q)) in a.iter().zip(&b).enumerate() {
+        if outcome(p) != outcome(q) {
+            notes.push_str(&format!(
+                "- view {i}: A {} inliers of {} matches, {} features, {:?}; B {} of {}, {} features, {:?}\n",
+                p.num_inliers, p.num_matches, p.num_features, p.rejected_by,
+                q.num_inliers, q.num_matches, q.num_features, q.rejected_by
+            ));
+        }
+    }
+    let mut inconsistent = 0;
+    for i in 0..views.len() {
+        for j in 0..i {
+            if format!("{:?}", views[i]) == format!("{:?}", views[j])
+                && outcome(&a[i]) != outcome(&a[j])
+            {
+                inconsistent += 1;
+                notes.push_str(&format!(
+                    "- A registered views {j} and {i} (the same pose) differently: {} / {} inliers, {} / {} features\n",
+                    a[j].num_inliers, a[i].num_inliers, a[j].num_features, a[i].num_features
+                ));
+                break;
+            }
+        }
+    }
     let md = format!(
         "# The registration cache against fresh registrations\n\n\
          `cargo run --release -p fif-colmap --example registration_cache_check` (commit {}, {}):\n\
@@ -165,6 +191,13 @@ fn main() {
         opts.batch,
         same(&b),
         same(&c),
+    ) + &format!(
+        "\nViews whose outcome differs ({inconsistent} repeated poses that pass A itself registered differently):\n\n{}",
+        if notes.is_empty() {
+            "- none\n".to_string()
+        } else {
+            notes
+        }
     );
     let out = root.join("results/registration/cache_check.md");
     std::fs::write(&out, &md).unwrap();
