@@ -167,6 +167,17 @@ impl<E: Experiment> CaseRunner<'_, E> {
         let key = self.key(k)?;
         let out = if !self.merged.is_empty() {
             let (rows, stamp) = merged_case(&self.merged, &self.ids[k], &key, E::REVISION)?;
+            if self.other_code(&stamp.commit) {
+                return Err(HarnessError::Case {
+                    case: self.ids[k].clone(),
+                    why: format!(
+                        "--merge: computed by {}, whose code ({}) differs from this tree's or \
+                         cannot be told apart (a merge takes rows of today's code only)",
+                        stamp.commit,
+                        fif_report::provenance::CODE_PATHS.join(", ")
+                    ),
+                });
+            }
             Outcome {
                 key,
                 rows,
@@ -855,6 +866,32 @@ mod tests {
             run::<Toy<2>>(&a).unwrap_err().to_string()
         };
         assert!(e.contains("revision 1"), "{e}");
+        // A shard's case computed by other code is refused, naming it and the commit.
+        // (The keys are the whole run's: same config; the case is one the second shard holds.)
+        let state = roots[1].join("state/toy");
+        let (id, key) = std::fs::read_to_string(whole.path().join("out/results/toy/cases.csv"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[0].to_string(), f[1].to_string())
+            })
+            .find(|(id, _)| resume::marker_path(&state, id).exists())
+            .unwrap();
+        let resume::Lookup::Current(s) = resume::load::<ToyRow>(&state, &id, &key, 1) else {
+            panic!("{id}'s marker is current");
+        };
+        let stamp = resume::Stamp {
+            commit: "0000000000000000000000000000000000000000".into(),
+            ..s.stamp
+        };
+        resume::store(&state, &id, &key, &stamp, &s.rows).unwrap();
+        let e = merge(&roots).unwrap_err().to_string();
+        assert!(
+            e.contains(&id) && e.contains("computed by 0000000") && e.contains("today's code"),
+            "{e}"
+        );
     }
 
     /// Issue 29, cause 8: an `--out` root that cannot hold the outputs failed only when the
