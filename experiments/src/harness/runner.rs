@@ -687,6 +687,34 @@ mod tests {
         std::fs::read_to_string(dir.path().join("out/results/toy/summary.csv")).unwrap()
     }
 
+    /// A commit no repository has: git cannot tell its code apart from this tree's.
+    const OTHER_COMMIT: &str = "0000000000000000000000000000000000000000";
+
+    /// The key of case `id` in the last whole run under `dir` (its `cases.csv`).
+    fn case_key(dir: &TestDir, id: &str) -> String {
+        std::fs::read_to_string(dir.path().join("out/results/toy/cases.csv"))
+            .unwrap()
+            .lines()
+            .find(|l| l.starts_with(&format!("{id},")))
+            .and_then(|l| l.split(',').nth(1))
+            .unwrap()
+            .to_string()
+    }
+
+    /// Rewrites case `id`'s marker in `state` (a valid, checksummed one) as computed by
+    /// `commit` in another run.
+    fn restamp(state: &std::path::Path, id: &str, key: &str, commit: &str) {
+        let resume::Lookup::Current(s) = resume::load::<ToyRow>(state, id, key, 1) else {
+            panic!("{id}'s marker is current");
+        };
+        let stamp = resume::Stamp {
+            commit: commit.into(),
+            run: "an-old-run".into(),
+            ..s.stamp
+        };
+        resume::store(state, id, key, &stamp, &s.rows).unwrap();
+    }
+
     /// The toy's tests share its case counter: one at a time.
     static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
@@ -776,24 +804,8 @@ mod tests {
         let cfg = "cases = [0, 2]\nscale = 1.0\n";
         run_toy(&dir, cfg, None);
         let state = dir.path().join("out/state/toy");
-        let cases = std::fs::read_to_string(dir.path().join("out/results/toy/cases.csv")).unwrap();
-        let key = cases
-            .lines()
-            .find(|l| l.starts_with("c2,"))
-            .and_then(|l| l.split(',').nth(1))
-            .unwrap()
-            .to_string();
-        let restamp = || {
-            let resume::Lookup::Current(s) = resume::load::<ToyRow>(&state, "c2", &key, 1) else {
-                panic!("c2's marker is current");
-            };
-            let stamp = resume::Stamp {
-                commit: "0000000000000000000000000000000000000000".into(),
-                run: "an-old-run".into(),
-                ..s.stamp
-            };
-            resume::store(&state, "c2", &key, &stamp, &s.rows).unwrap();
-        };
+        let key = case_key(&dir, "c2");
+        let restamp = || restamp(&state, "c2", &key, OTHER_COMMIT);
         restamp();
         let n = computed_by(|| {
             assert_eq!(counts(&run_toy(&dir, cfg, None)), [2, 1, 1, 0]);
@@ -869,24 +881,11 @@ mod tests {
         // A shard's case computed by other code is refused, naming it and the commit.
         // (The keys are the whole run's: same config; the case is one the second shard holds.)
         let state = roots[1].join("state/toy");
-        let (id, key) = std::fs::read_to_string(whole.path().join("out/results/toy/cases.csv"))
-            .unwrap()
-            .lines()
-            .skip(1)
-            .map(|l| {
-                let f: Vec<&str> = l.split(',').collect();
-                (f[0].to_string(), f[1].to_string())
-            })
-            .find(|(id, _)| resume::marker_path(&state, id).exists())
+        let id = (0..7)
+            .map(|c| format!("c{c}"))
+            .find(|id| resume::marker_path(&state, id).exists())
             .unwrap();
-        let resume::Lookup::Current(s) = resume::load::<ToyRow>(&state, &id, &key, 1) else {
-            panic!("{id}'s marker is current");
-        };
-        let stamp = resume::Stamp {
-            commit: "0000000000000000000000000000000000000000".into(),
-            ..s.stamp
-        };
-        resume::store(&state, &id, &key, &stamp, &s.rows).unwrap();
+        restamp(&state, &id, &case_key(&whole, &id), OTHER_COMMIT);
         let e = merge(&roots).unwrap_err().to_string();
         assert!(
             e.contains(&id) && e.contains("computed by 0000000") && e.contains("today's code"),
