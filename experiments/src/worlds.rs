@@ -114,6 +114,16 @@ impl Worlds {
             .map_err(HarnessError::Experiment)
     }
 
+    /// The world of `(condition, landmarks)` if its maps were built already (None otherwise:
+    /// nothing is built).
+    pub fn built(&self, cond: &str, landmarks: &str) -> Option<Arc<WorldMaps>> {
+        self.slots
+            .get(&(cond.to_string(), landmarks.to_string()))?
+            .get()?
+            .clone()
+            .ok()
+    }
+
     /// The world of `(condition, landmarks)` without its maps: the landmark set (or the stand-in
     /// set the source allows), with its tracks when `map_warehouse` exported them.
     pub fn world(&self, cond: &str, landmarks: &str) -> std::result::Result<PlanningWorld, String> {

@@ -208,7 +208,11 @@ impl Setup {
         let mut out = Vec::new();
         for c in &config.conditions {
             for l in &config.landmark_sets {
-                let world = self.worlds.world(c, l).map_err(err)?;
+                // A world this run built has learned its matchability already.
+                let world = match self.worlds.built(c, l) {
+                    Some(wm) => wm.world.clone(),
+                    None => self.worlds.world(c, l).map_err(err)?,
+                };
                 let m = world.matchability().map_err(err)?;
                 let f = m.fit;
                 out.push(MatchabilityRow {
