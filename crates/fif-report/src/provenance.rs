@@ -32,22 +32,24 @@ pub fn git_revision() -> String {
     }
 }
 
-/// The paths whose contents are the code that computes results: the crates, the experiments'
-/// sources and the locked dependency versions (configs and inputs are in the results' keys).
-pub const CODE_PATHS: [&str; 3] = ["crates", "experiments/src", "Cargo.lock"];
+/// Whether the code under the git pathspecs `paths` (the caller says which paths are its code)
+/// differs between `commit` (a [`git_revision`]) and the working tree: `Some(false)` when it is
+/// the same, `Some(true)` when it differs, `None` when git cannot tell (no repository, an
+/// unknown commit, or a `-dirty` one, whose code was never committed).
+pub fn code_differs(commit: &str, paths: &[&str]) -> Option<bool> {
+    code_differs_in(std::path::Path::new("."), commit, paths)
+}
 
-/// Whether the working tree's code ([`CODE_PATHS`]) differs from that of `commit` (a
-/// [`git_revision`]): `Some(false)` when it is the same, `Some(true)` when it differs, `None`
-/// when git cannot tell (no repository, an unknown commit, or a `-dirty` one, whose code was
-/// never committed).
-pub fn code_differs(commit: &str) -> Option<bool> {
+/// [`code_differs`] for the repository of the folder `repo`.
+pub fn code_differs_in(repo: &std::path::Path, commit: &str, paths: &[&str]) -> Option<bool> {
     if commit.ends_with("-dirty") || commit == "unknown" {
         return None;
     }
-    let mut args = vec!["diff", "--quiet", commit, "--"];
-    args.extend(CODE_PATHS);
     let status = std::process::Command::new("git")
-        .args(&args)
+        .arg("-C")
+        .arg(repo)
+        .args(["diff", "--quiet", commit, "--"])
+        .args(paths)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .status()
@@ -81,16 +83,17 @@ mod tests {
 
     #[test]
     fn code_of_an_unknown_or_dirty_commit_cannot_be_told_apart() {
-        assert_eq!(code_differs("unknown"), None);
-        assert_eq!(code_differs("0123abc-dirty"), None);
+        let code = ["crates"];
+        assert_eq!(code_differs("unknown", &code), None);
+        assert_eq!(code_differs("0123abc-dirty", &code), None);
         assert_eq!(
-            code_differs("0000000000000000000000000000000000000000"),
+            code_differs("0000000000000000000000000000000000000000", &code),
             None
         );
         // HEAD's code against the working tree: same or not, git can tell (the tests run in
         // the repository).
         if git_revision() != "unknown" {
-            assert!(code_differs("HEAD").is_some());
+            assert!(code_differs("HEAD", &code).is_some());
         }
     }
 }

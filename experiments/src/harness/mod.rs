@@ -21,6 +21,7 @@
 
 pub mod cells;
 pub mod cli;
+pub mod code;
 pub mod config;
 mod error;
 pub mod lock;

@@ -174,7 +174,7 @@ impl<E: Experiment> CaseRunner<'_, E> {
                         "--merge: computed by {}, whose code ({}) differs from this tree's or \
                          cannot be told apart (a merge takes rows of today's code only)",
                         stamp.commit,
-                        fif_report::provenance::CODE_PATHS.join(", ")
+                        super::code::described()
                     ),
                 });
             }
@@ -215,7 +215,7 @@ impl<E: Experiment> CaseRunner<'_, E> {
                      cannot be told apart: rerun",
                     E::NAME,
                     s.stamp.commit,
-                    fif_report::provenance::CODE_PATHS.join(", ")
+                    super::code::described()
                 ));
                 None
             }
@@ -250,7 +250,7 @@ impl<E: Experiment> CaseRunner<'_, E> {
         let mut memo = self.code.lock().unwrap_or_else(|e| e.into_inner());
         *memo
             .entry(commit.to_string())
-            .or_insert_with(|| fif_report::provenance::code_differs(commit).unwrap_or(true))
+            .or_insert_with(|| super::code::differs(commit).unwrap_or(true))
     }
 
     /// Runs case `k` and stores its marker under `key`.
