@@ -146,6 +146,19 @@ impl Layout {
         Self::under(&PathBuf::from("out").join("quick"))
     }
 
+    /// How a case's key names the input file `p`: by its place in this output root
+    /// (`results/...`, `cache/...`) when it lies there, so that the same input read under
+    /// another root (a shard's `--out`) keys the same; by its path as given otherwise (the
+    /// configs, read from the repository).
+    pub fn input_name(&self, p: &Path) -> String {
+        for (name, dir) in [("results", &self.results), ("cache", &self.cache)] {
+            if let Ok(rel) = p.strip_prefix(dir) {
+                return format!("{name}/{}", rel.display());
+            }
+        }
+        p.display().to_string()
+    }
+
     /// The results folder of all experiments.
     pub fn results_root(&self) -> &Path {
         &self.results

@@ -191,12 +191,12 @@ fn a_sample_budget_plans_the_same_paths_twice() {
         let (root, cfg) = make_root_tagged("rrt", true, "-samples");
         let text = std::fs::read_to_string(&cfg)
             .unwrap()
-            .replace("time_budget_s = 15.0", "max_iterations = 400");
+            .replace("max_iterations = 1000000000", "max_iterations = 400");
         std::fs::write(&cfg, text).unwrap();
         let quick = root.0.join("rrt.quick.toml");
-        let overlay = std::fs::read_to_string(&quick)
-            .unwrap()
-            .replace("time_budget_s = 3.0", "max_iterations = 300");
+        let overlay = std::fs::read_to_string(&quick).unwrap();
+        assert!(overlay.contains("max_iterations = 20000"), "{overlay}");
+        let overlay = overlay.replace("max_iterations = 20000", "max_iterations = 300");
         std::fs::write(&quick, overlay).unwrap();
         let out = root.0.join("out");
         let (ok, log) = run(env!("CARGO_BIN_EXE_rrt"), &cfg, &out);

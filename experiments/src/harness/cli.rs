@@ -37,8 +37,8 @@ pub struct Args {
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=64))]
     pub workers: u16,
     /// Read the markers of cases computed at another revision of the experiment, or by another
-    /// commit whose code (`crates/`, `experiments/src/`, `Cargo.lock`) differs from this tree's
-    /// or cannot be told apart (stale), as their results instead of rerunning them; `run.json`
+    /// commit whose code (what the cases run: [`super::code`]) differs from this tree's or
+    /// cannot be told apart (stale), as their results instead of rerunning them; `run.json`
     /// and the results page count them as stale. Without it a stale case is rerun.
     #[arg(long)]
     pub keep_stale: bool,

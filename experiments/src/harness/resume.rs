@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::io_error;
 use super::{HarnessError, Result};
+use crate::layout::Layout;
 
 /// The first word of a marker's first line (the version of the marker format).
 const MAGIC: &str = "# fif-marker 2";
@@ -71,15 +72,17 @@ pub fn shared_config(config_toml: &str, lists: &[&str]) -> Result<String> {
 }
 
 /// `config_toml` followed by the content hash of each of `inputs` (`missing` for a file that
-/// does not exist): the text a case key is made of when the case reads other stages' outputs.
-pub fn with_inputs(config_toml: &str, inputs: &[PathBuf]) -> String {
+/// does not exist), each named by [`Layout::input_name`]: the text a case key is made of when the
+/// case reads other stages' outputs. The same inputs under another output root (a shard's
+/// `--out`) give the same text.
+pub fn with_inputs(config_toml: &str, inputs: &[PathBuf], layout: &Layout) -> String {
     let mut s = config_toml.to_string();
     for p in inputs {
         let h = std::fs::read(p).map_or_else(
             |_| "missing".to_string(),
             |b| fif_core::hash::content_key(&[&b]),
         );
-        s.push_str(&format!("\n# input {}: {h}", p.display()));
+        s.push_str(&format!("\n# input {}: {h}", layout.input_name(p)));
     }
     s
 }
@@ -250,8 +253,15 @@ mod tests {
     #[test]
     fn a_changed_input_file_changes_the_key_and_an_unchanged_one_does_not() {
         let dir = crate::testdir::TestDir::new("resume-inputs");
+        let layout = Layout::under(dir.path());
         let f = dir.path().join("landmarks.csv");
-        let key = || case_key(&with_inputs("a = 1", std::slice::from_ref(&f)), &"c").unwrap();
+        let key = || {
+            case_key(
+                &with_inputs("a = 1", std::slice::from_ref(&f), &layout),
+                &"c",
+            )
+            .unwrap()
+        };
         let missing = key();
         std::fs::write(&f, "x,y,z\n1,2,3\n").unwrap();
         let first = key();
@@ -259,7 +269,27 @@ mod tests {
         assert_eq!(first, key());
         std::fs::write(&f, "x,y,z\n1,2,4\n").unwrap();
         assert_ne!(first, key());
-        assert_eq!(with_inputs("a = 1", &[]), "a = 1");
+        assert_eq!(with_inputs("a = 1", &[], &layout), "a = 1");
+    }
+
+    #[test]
+    fn the_same_input_under_another_output_root_gives_the_same_key() {
+        // A shard under its own root reads the same landmark set as the whole run: one key.
+        let dir = crate::testdir::TestDir::new("resume-roots");
+        let key = |root: &Path, other: &str| {
+            let layout = Layout::under(root);
+            let f = layout.results_root().join("warehouse").join("r2-a20.csv");
+            std::fs::create_dir_all(f.parent().unwrap()).unwrap();
+            std::fs::write(&f, other).unwrap();
+            let model = layout.cache("warehouse-map").join("model.json");
+            std::fs::create_dir_all(model.parent().unwrap()).unwrap();
+            std::fs::write(&model, "{}").unwrap();
+            case_key(&with_inputs("a = 1", &[f, model], &layout), &"c").unwrap()
+        };
+        let whole = key(&dir.path().join("whole"), "x\n1\n");
+        assert_eq!(whole, key(&dir.path().join("shard-1"), "x\n1\n"));
+        // ... and a different content under it another.
+        assert_ne!(whole, key(&dir.path().join("shard-2"), "x\n2\n"));
     }
 
     #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -102,7 +102,17 @@ pub fn run<E: Experiment>(args: &Args) -> Result<()> {
     record.merged_from = args.merge.iter().map(|p| p.display().to_string()).collect();
     record.compute_s = Some(results.iter().map(|r| r.stamp.seconds).sum());
     record.duration_s = started.elapsed().as_secs_f64();
-    record.write(&layout.run_json(E::NAME))
+    record.write(&layout.run_json(E::NAME))?;
+    println!(
+        "{}: {} cases ({} computed, {} from markers, {} stale); tables in {}",
+        E::NAME,
+        record.cases,
+        record.cases_computed,
+        record.cases_resumed,
+        record.cases_stale,
+        layout.results(E::NAME).display()
+    );
+    Ok(())
 }
 
 /// Makes the output folders of `E` under `layout` before any case runs (a root that cannot hold
@@ -159,7 +169,10 @@ impl<E: Experiment> CaseRunner<'_, E> {
     /// output root.
     fn key(&self, k: usize) -> Result<String> {
         let inputs = E::case_inputs(&self.cases[k], self.ctx.layout);
-        resume::case_key(&resume::with_inputs(&self.shared, &inputs), &self.cases[k])
+        resume::case_key(
+            &resume::with_inputs(&self.shared, &inputs, self.ctx.layout),
+            &self.cases[k],
+        )
     }
 
     /// Case `k`'s rows: merged from the shards, read from its marker, or computed.

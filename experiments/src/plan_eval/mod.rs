@@ -87,12 +87,7 @@ fn planner_cases(config: &Config, layout: &Layout, planner: &str) -> Result<Vec<
                 .copied()
                 .unwrap_or(config.trajopt_stride),
         };
-        cases.push(Case {
-            key,
-            stride,
-            poses,
-            poses_hash: crate::planning::content_hash(&[&bytes]),
-        });
+        cases.push(Case { key, stride, poses });
     }
     Ok(cases)
 }
@@ -122,7 +117,10 @@ impl Experiment for PlanEval {
     }
 
     fn case_inputs(case: &Case, layout: &Layout) -> Vec<std::path::PathBuf> {
-        vec![layout.model_pointer(&case.key.condition)]
+        vec![
+            layout.model_pointer(&case.key.condition),
+            case.poses.clone(),
+        ]
     }
 
     fn case_id(case: &Case) -> String {

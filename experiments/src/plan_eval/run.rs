@@ -26,10 +26,11 @@ pub struct Case {
     pub key: RunKey,
     /// Every n-th pose is localized.
     pub stride: usize,
-    /// Its poses file.
+    /// Its poses file: in the key by its name in the output root and its content
+    /// ([`super::PlanEval`]'s case inputs), not by its path, so that a shard under its own root
+    /// keys the case the same.
+    #[serde(skip)]
     pub poses: PathBuf,
-    /// Content hash of the poses file (a replanned run is localized again).
-    pub poses_hash: String,
 }
 
 /// One view (a row of `views.csv`).

@@ -37,7 +37,9 @@ pub struct Case {
     /// Of [`config::PRECISIONS`] (the planning part: each but `f64`).
     pub precision: String,
     /// Files the rows depend on besides this config (the planning part: the planners' configs
-    /// and the landmark set), hashed into the resume key.
+    /// and the landmark set), hashed into the resume key by their names in the output root and
+    /// their contents (the runner adds them), not by their paths.
+    #[serde(skip)]
     pub inputs: Vec<std::path::PathBuf>,
 }
 

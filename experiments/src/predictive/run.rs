@@ -36,7 +36,10 @@ pub struct Case {
     pub first: usize,
     /// How many.
     pub count: usize,
-    /// The files its rows depend on besides the config ([`case_inputs`]).
+    /// The files its rows depend on besides the config ([`case_inputs`]): in the key by their
+    /// names in the output root and their contents (the runner adds them), not by their paths,
+    /// so that a shard under its own root keys the case the same.
+    #[serde(skip)]
     pub inputs: Vec<PathBuf>,
 }
 
