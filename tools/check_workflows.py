@@ -163,8 +163,6 @@ def check_shards_call(where, args, all_phases):
         problem(where, f"tools/shards.sh {cmd}: no phase '{args[1] if len(args) > 1 else ''}'")
         return
     phase = args[1]
-    if cmd == "whole" and shardable[phase]:
-        pass  # a shardable phase may also run whole
     if cmd in ("run", "merge") and not shardable[phase]:
         problem(where, f"tools/shards.sh {cmd} {phase}: that phase runs whole")
     if cmd == "run" and len(args) != 5:

@@ -1,12 +1,26 @@
 //! What every result records beside it: the git revision of the code and the machine (the
 //! experiment harness puts them into its `run.json`).
 
-/// `git rev-parse HEAD` of the working tree, with `-dirty` when its code has changes (the
-/// generated `results/` and `figures/` do not count, so a run after another run's outputs is
-/// still clean), or `unknown`.
+use std::path::Path;
+
+/// `git rev-parse HEAD` of the working tree, with `-dirty` when it has changes (the generated
+/// `results/` and `figures/` do not count, so a run after another run's outputs is still clean),
+/// or `unknown`.
 pub fn git_revision() -> String {
+    git_revision_in(
+        Path::new("."),
+        &[".", ":(exclude)results", ":(exclude)figures"],
+    )
+}
+
+/// `git rev-parse HEAD` of the repository of the folder `repo`, with `-dirty` when a tracked
+/// file under the git pathspecs `code` has uncommitted changes (the caller says which paths are
+/// its code: an edit to a README does not make a run of the code dirty), or `unknown`.
+pub fn git_revision_in(repo: &Path, code: &[&str]) -> String {
     let run = |args: &[&str]| {
         std::process::Command::new("git")
+            .arg("-C")
+            .arg(repo)
             .args(args)
             .output()
             .ok()
@@ -15,17 +29,9 @@ pub fn git_revision() -> String {
     match run(&["rev-parse", "HEAD"]) {
         Some(o) => {
             let rev = String::from_utf8_lossy(&o.stdout).trim().to_string();
-            let dirty = run(&[
-                "status",
-                "--porcelain",
-                "--untracked-files=no",
-                "--",
-                ".",
-                ":(exclude)results",
-                ":(exclude)figures",
-            ])
-            .map(|o| !o.stdout.is_empty())
-            .unwrap_or(false);
+            let mut args = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+            args.extend(code);
+            let dirty = run(&args).map(|o| !o.stdout.is_empty()).unwrap_or(false);
             if dirty { format!("{rev}-dirty") } else { rev }
         }
         None => "unknown".into(),
@@ -37,11 +43,11 @@ pub fn git_revision() -> String {
 /// the same, `Some(true)` when it differs, `None` when git cannot tell (no repository, an
 /// unknown commit, or a `-dirty` one, whose code was never committed).
 pub fn code_differs(commit: &str, paths: &[&str]) -> Option<bool> {
-    code_differs_in(std::path::Path::new("."), commit, paths)
+    code_differs_in(Path::new("."), commit, paths)
 }
 
 /// [`code_differs`] for the repository of the folder `repo`.
-pub fn code_differs_in(repo: &std::path::Path, commit: &str, paths: &[&str]) -> Option<bool> {
+pub fn code_differs_in(repo: &Path, commit: &str, paths: &[&str]) -> Option<bool> {
     if commit.ends_with("-dirty") || commit == "unknown" {
         return None;
     }

@@ -56,6 +56,14 @@ pub fn described() -> String {
     )
 }
 
+/// The commit of the working tree, `-dirty` when its code (not a README, a tool script or the
+/// results) has uncommitted changes: what a marker and `run.json` record as the code that ran.
+pub fn revision() -> String {
+    let specs = pathspecs();
+    let specs: Vec<&str> = specs.iter().map(String::as_str).collect();
+    fif_report::provenance::git_revision_in(std::path::Path::new("."), &specs)
+}
+
 /// Whether the working tree's code differs from that of `commit`: `Some(false)` when it is the
 /// same, `Some(true)` when it differs, `None` when git cannot tell (see
 /// [`fif_report::provenance::code_differs`]).
@@ -121,6 +129,7 @@ mod tests {
             std::fs::write(p, text).unwrap();
         };
         for f in [
+            "README.md",
             "crates/fif-core/src/lib.rs",
             "crates/fif-py/src/lib.rs",
             "crates/fif-core/tests/t.rs",
@@ -143,12 +152,21 @@ mod tests {
         let specs = pathspecs();
         let specs: Vec<&str> = specs.iter().map(String::as_str).collect();
         let differs = || fif_report::provenance::code_differs_in(dir.path(), "HEAD", &specs);
+        let dirty =
+            || fif_report::provenance::git_revision_in(dir.path(), &specs).ends_with("-dirty");
         assert_eq!(differs(), Some(false));
+        assert!(!dirty());
         write("crates/fif-py/src/lib.rs", "2");
         write("crates/fif-core/tests/t.rs", "2");
         write("experiments/src/page/mod.rs", "2");
+        write("README.md", "2");
         assert_eq!(differs(), Some(false));
+        assert!(
+            !dirty(),
+            "an edit outside the code does not make a run dirty"
+        );
         write("crates/fif-core/src/lib.rs", "2");
         assert_eq!(differs(), Some(true));
+        assert!(dirty());
     }
 }

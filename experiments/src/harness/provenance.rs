@@ -18,7 +18,8 @@ pub struct RunRecord {
     pub experiment: String,
     /// The merged config (serialised config type).
     pub config: serde_json::Value,
-    /// The commit of the code that made the tables (`-dirty` with uncommitted code changes).
+    /// The commit of the code that made the tables (`-dirty` with uncommitted changes to the
+    /// code, [`super::code`]).
     pub git_revision: String,
     /// CPU model, logical CPU count and OS.
     pub machine: String,
@@ -111,7 +112,7 @@ impl RunRecord {
         Self {
             experiment: experiment.into(),
             config: serde_json::to_value(config).unwrap_or(serde_json::Value::Null),
-            git_revision: fif_report::provenance::git_revision(),
+            git_revision: super::code::revision(),
             machine: fif_report::provenance::machine(),
             started_unix: std::time::SystemTime::now()
                 .duration_since(std::time::UNIX_EPOCH)
