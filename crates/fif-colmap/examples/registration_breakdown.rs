@@ -18,6 +18,8 @@
 //! ```
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -27,35 +29,6 @@ use fif_scene::{Condition, Scene};
 
 /// Views per condition (the command line may give another number).
 const VIEWS: usize = 60;
-
-/// Every `path_poses.csv` on r2-a20 under `dir` (recursively), sorted; the poses of all of them.
-fn planned_poses(dir: &Path, skip: &str) -> Vec<Pose> {
-    let mut files = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                if p.file_name().is_none_or(|n| n != skip) {
-                    stack.push(p);
-                }
-            } else if p.file_name().is_some_and(|n| n == "path_poses.csv")
-                && p.components().any(|c| c.as_os_str() == "r2-a20")
-            {
-                files.push(p);
-            }
-        }
-    }
-    files.sort();
-    files
-        .iter()
-        // A run without a path has an empty poses file: no views.
-        .flat_map(|f| match fif_sim::read_poses(f) {
-            Err(fif_sim::FileError::Empty { .. }) => Vec::new(),
-            r => r.unwrap(),
-        })
-        .collect()
-}
 
 /// `n` poses evenly spaced over `all`.
 fn spread(all: &[Pose], n: usize) -> Vec<Pose> {
@@ -123,7 +96,7 @@ fn run_condition(
     let model = SfmModel::load_cached(&dir, pointer["key"].as_str().unwrap())
         .expect("the model (run `just map-warehouse`)");
     let scene = Scene::warehouse_with(0, scene_condition);
-    let views = spread(&planned_poses(&root.join(runs), skip), n);
+    let views = spread(&common::planned_poses(&root.join(runs), skip), n);
     let camera = PinholeCamera::default();
     let scratch =
         std::env::temp_dir().join(format!("fif-breakdown-{condition}-{}", std::process::id()));

@@ -14,7 +14,9 @@
 //! ```
 #![allow(clippy::unwrap_used)]
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::PathBuf;
 use std::time::Instant;
 
 use fif_colmap::{
@@ -51,33 +53,6 @@ fn outcome(r: &Registration) -> String {
     )
 }
 
-fn poses(root: &Path) -> Vec<Pose> {
-    let mut files = Vec::new();
-    let mut stack = vec![root.join("results/planning/rrt/paper-like")];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.file_name().is_some_and(|n| n == "path_poses.csv")
-                && p.components().any(|c| c.as_os_str() == "r2-a20")
-            {
-                files.push(p);
-            }
-        }
-    }
-    files.sort();
-    files
-        .iter()
-        // A run without a path has an empty poses file: no views.
-        .flat_map(|f| match fif_sim::read_poses(f) {
-            Err(fif_sim::FileError::Empty { .. }) => Vec::new(),
-            r => r.unwrap(),
-        })
-        .take(VIEWS)
-        .collect()
-}
-
 fn main() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let pointer: serde_json::Value = serde_json::from_str(
@@ -94,7 +69,10 @@ fn main() {
     .unwrap();
     let mut opts: RegistrationOptions = cfg["registration"].clone().try_into().unwrap();
     opts.landmark_filter = Some(LandmarkFilter::R2_A20);
-    let views = poses(&root);
+    let views: Vec<Pose> = common::planned_poses(&root.join("results/planning/rrt/paper-like"), "")
+        .into_iter()
+        .take(VIEWS)
+        .collect();
     assert_eq!(views.len(), VIEWS, "the committed runs hold fewer poses");
     let camera = PinholeCamera::default();
     let bridge = fif_colmap::open(0).unwrap();
