@@ -123,8 +123,8 @@ jobs:
       - uses: actions/download-artifact@v4
         with:
           pattern: shard-plan-*
-          path: shards
-      - run: tools/shards.sh $QUICK merge plan shards/*
+          path: out/shards
+      - run: tools/shards.sh $QUICK merge plan out/shards/*
       - run: tar -cf outputs.tar $(tools/shards.sh $QUICK outputs)
       - uses: actions/upload-artifact@v4
         with:
@@ -164,8 +164,8 @@ jobs:
       - uses: actions/download-artifact@v4
         with:
           pattern: shard-localize-*
-          path: shards
-      - run: tools/shards.sh $QUICK merge localize shards/*
+          path: out/shards
+      - run: tools/shards.sh $QUICK merge localize out/shards/*
       - run: tar -cf outputs.tar $(tools/shards.sh $QUICK outputs)
       - uses: actions/upload-artifact@v4
         with:
@@ -206,8 +206,8 @@ jobs:
       - uses: actions/download-artifact@v4
         with:
           pattern: shard-analyse-*
-          path: shards
-      - run: tools/shards.sh $QUICK merge analyse shards/*
+          path: out/shards
+      - run: tools/shards.sh $QUICK merge analyse out/shards/*
       - run: tools/shards.sh $QUICK whole page
       - uses: actions/upload-artifact@v4
         with:

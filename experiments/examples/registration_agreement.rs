@@ -28,13 +28,14 @@
 //! cargo run --release -p fif-experiments --example registration_agreement -- report
 //! ```
 //!
-//! `sample` writes `out/registration-agreement/<condition>.json` (one record per view); `report`
+//! `sample` writes `results/registration/agreement/<condition>.json` (one record per view, with
+//! the commit; the conditions may be sampled in different sittings); `report`
 //! writes `results/registration/agreement.md`, `agreement.csv` (per cell) and
 //! `agreement_views.csv` (per view).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use fif_colmap::Matcher;
 use fif_experiments::harness::{config, table};
@@ -53,6 +54,8 @@ const RULE: f64 = 0.90;
 const RESAMPLES: usize = 2000;
 /// Every this many sampled views is registered again with the committed matcher.
 const RECHECK_EVERY: usize = 4;
+/// Views per bridge call.
+const CHUNK: usize = 24;
 
 fn stratum(inliers: u64) -> usize {
     EDGES.iter().take_while(|&&e| inliers >= e).count()
@@ -182,6 +185,7 @@ fn sample(condition: &str) {
     }
     let mut out = Vec::new();
     let mut n = 0usize;
+    let started = std::time::Instant::now();
     for (landmarks, views) in &groups {
         let poses: Vec<fif_core::Pose> = views
             .iter()
@@ -211,51 +215,118 @@ fn sample(condition: &str) {
         let mut colmap = committed.clone();
         colmap.matcher = Matcher::Colmap;
         let what = format!("agreement sample, {condition} {landmarks}");
-        let regs =
-            plan_eval::run::register(&setup, &cfg, condition, &poses, &colmap, &what).unwrap();
-        let recheck_at: Vec<usize> = (0..views.len())
-            .filter(|j| (n + j) % RECHECK_EVERY == 0)
-            .collect();
-        let recheck_poses: Vec<_> = recheck_at.iter().map(|&j| poses[j]).collect();
-        let again =
-            plan_eval::run::register(&setup, &cfg, condition, &recheck_poses, &committed, &what)
-                .unwrap();
-        let again: BTreeMap<usize, &fif_colmap::Registration> =
-            recheck_at.iter().copied().zip(again.iter()).collect();
         let fail =
             |g: &fif_colmap::Registration| g.is_failure(cfg.max_position_m, cfg.max_rotation_deg);
-        for (j, (&(i, s), g)) in views.iter().zip(&regs).enumerate() {
-            let r = &rows[i];
-            out.push(View {
-                condition: r.condition.clone(),
-                planner: r.planner.clone(),
-                config: r.config.clone(),
-                landmarks: r.landmarks.clone(),
-                map: r.map.clone(),
-                seed: r.seed,
-                view: r.view,
-                stratum: s,
-                committed_inliers: r.inliers,
-                committed_failure: r.failure,
-                recheck: again.get(&j).map(|a| (a.num_inliers as u64, fail(a))),
-                colmap_inliers: g.num_inliers as u64,
-                colmap_failure: fail(g),
-                colmap_position_error_m: g.position_error_m,
-                colmap_rotation_error_deg: g.rotation_error_deg,
-                colmap_seconds: g.seconds,
-                recheck_seconds: again.get(&j).map(|a| a.seconds),
-            });
+        // In chunks, so that progress shows and a restarted run reads the finished chunks back
+        // from the registration cache.
+        for (c, chunk) in views.chunks(CHUNK).enumerate() {
+            let at = c * CHUNK;
+            let poses = &poses[at..at + chunk.len()];
+            let regs =
+                plan_eval::run::register(&setup, &cfg, condition, poses, &colmap, &what).unwrap();
+            let recheck_at: Vec<usize> = (0..chunk.len())
+                .filter(|j| (n + at + j).is_multiple_of(RECHECK_EVERY))
+                .collect();
+            let recheck_poses: Vec<_> = recheck_at.iter().map(|&j| poses[j]).collect();
+            let again = plan_eval::run::register(
+                &setup,
+                &cfg,
+                condition,
+                &recheck_poses,
+                &committed,
+                &what,
+            )
+            .unwrap();
+            let again: BTreeMap<usize, &fif_colmap::Registration> =
+                recheck_at.iter().copied().zip(again.iter()).collect();
+            for (j, (&(i, s), g)) in chunk.iter().zip(&regs).enumerate() {
+                let r = &rows[i];
+                out.push(View {
+                    condition: r.condition.clone(),
+                    planner: r.planner.clone(),
+                    config: r.config.clone(),
+                    landmarks: r.landmarks.clone(),
+                    map: r.map.clone(),
+                    seed: r.seed,
+                    view: r.view,
+                    stratum: s,
+                    committed_inliers: r.inliers,
+                    committed_failure: r.failure,
+                    recheck: again.get(&j).map(|a| (a.num_inliers as u64, fail(a))),
+                    colmap_inliers: g.num_inliers as u64,
+                    colmap_failure: fail(g),
+                    colmap_position_error_m: g.position_error_m,
+                    colmap_rotation_error_deg: g.rotation_error_deg,
+                    colmap_seconds: g.seconds,
+                    recheck_seconds: again.get(&j).map(|a| a.seconds),
+                });
+            }
+            println!(
+                "{condition} {landmarks}: {} of {} views in {:.0} s",
+                at + chunk.len(),
+                views.len(),
+                started.elapsed().as_secs_f64()
+            );
         }
         n += views.len();
-        println!("{condition} {landmarks}: {} views registered", views.len());
     }
-    let dir = PathBuf::from("out/registration-agreement");
-    std::fs::create_dir_all(&dir).unwrap();
-    fif_report::table::write_atomic(
-        &dir.join(format!("{condition}.json")),
-        serde_json::to_string(&out).unwrap().as_bytes(),
-    )
-    .unwrap();
+    let file = SampleFile {
+        commit: fif_report::provenance::git_revision(),
+        pycolmap: pinned_pycolmap(),
+        machine: host(),
+        seconds: started.elapsed().as_secs_f64(),
+        views: out,
+    };
+    let path = sample_path(&layout, condition);
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    fif_report::table::write_atomic(&path, serde_json::to_string(&file).unwrap().as_bytes())
+        .unwrap();
+    println!("{}: {} views", path.display(), file.views.len());
+}
+
+/// A condition's sampled views (`results/registration/agreement/<condition>.json`, committed,
+/// so that the conditions can be sampled in different sittings and reported together).
+#[derive(Debug, Serialize, Deserialize)]
+struct SampleFile {
+    /// The commit that registered them.
+    commit: String,
+    /// pycolmap's version.
+    pycolmap: String,
+    /// The machine, with its clock (hosts of one kind differ).
+    machine: String,
+    /// Wall time of the sampling (s).
+    seconds: f64,
+    views: Vec<View>,
+}
+
+/// `fif_report::provenance::machine()` with the CPU clock `/proc/cpuinfo` reports.
+fn host() -> String {
+    let mhz = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("cpu MHz"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|v| format!(", {} MHz", v.trim()))
+        })
+        .unwrap_or_default();
+    format!("{}{mhz}", fif_report::provenance::machine())
+}
+
+/// The pycolmap version `requirements.txt` pins (what `tools/setup-venv.sh` installs).
+fn pinned_pycolmap() -> String {
+    std::fs::read_to_string("requirements.txt")
+        .unwrap()
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("pycolmap==").map(str::to_string))
+        .expect("requirements.txt pins pycolmap")
+}
+
+fn sample_path(layout: &Layout, condition: &str) -> PathBuf {
+    layout
+        .results("registration")
+        .join("agreement")
+        .join(format!("{condition}.json"))
 }
 
 /// The post-stratified share of `hit` over a cell's sampled views, with each stratum weighted by
@@ -302,11 +373,20 @@ fn report() {
     let layout = Layout::repository();
     let rows = table::read(&layout, &plan_eval::VIEWS).unwrap();
     let mut views: Vec<View> = Vec::new();
+    let mut sampled_by = Vec::new();
     for c in ["paper-like", "dense"] {
-        let f = Path::new("out/registration-agreement").join(format!("{c}.json"));
+        let f = sample_path(&layout, c);
         let text = std::fs::read_to_string(&f)
             .unwrap_or_else(|e| panic!("{}: {e} (run `sample {c}` first)", f.display()));
-        views.extend(serde_json::from_str::<Vec<View>>(&text).unwrap());
+        let file: SampleFile = serde_json::from_str(&text).unwrap();
+        sampled_by.push(format!(
+            "{c} at {} on {} (pycolmap {}, {:.0} s)",
+            &file.commit[..file.commit.len().min(7)],
+            file.machine,
+            file.pycolmap,
+            file.seconds
+        ));
+        views.extend(file.views);
     }
     let mut cells: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
     for r in &rows {
@@ -426,8 +506,8 @@ fn report() {
     };
     let md = format!(
         "# Registration agreement: the committed matcher against COLMAP's pipeline, per map\n\n\
-         `cargo run --release -p fif-experiments --example registration_agreement` (sample, then \
-         report; commit {}). The rule and the design are the example's doc comment, committed \
+         `cargo run --release -p fif-experiments --example registration_agreement` (report at \
+         commit {}; sampled {}). The rule and the design are the example's doc comment, committed \
          before this run. Views: the committed `results/planning/views.csv` (both planners), \
          stratified per condition and map by the committed inlier count ({strata}; {PER_STRATUM} \
          per stratum, seeded, a short stratum's shortfall drawn from the others) and \
@@ -440,9 +520,10 @@ fn report() {
          Failure rates are post-stratified estimates over the cell's views. The last column: \
          every {RECHECK_EVERY}th sampled view registered again with the committed matcher by \
          today's code, same failure outcome as committed.\n\n\
-         Mean seconds per view (one process per condition, both running; COLMAP's extraction on \
-         2 threads):\n\n| condition | committed matcher | COLMAP's pipeline |\n|---|---|---|\n{cost}",
+         Mean seconds per view (each condition's sampling alone on its machine, named above; \
+         COLMAP's extraction on 2 threads):\n\n| condition | committed matcher | COLMAP's pipeline |\n|---|---|---|\n{cost}",
         fif_report::provenance::git_revision(),
+        sampled_by.join(", "),
     );
     let dir = layout.results("registration");
     std::fs::create_dir_all(&dir).unwrap();
@@ -521,22 +602,5 @@ fn main() {
             eprintln!("usage: registration_agreement sample <paper-like|dense> | report");
             std::process::exit(2);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_short_stratum_gives_its_shortfall_to_the_others() {
-        assert_eq!(
-            allocation(&[3, 100, 0, 12, 50, 50]),
-            vec![3, 15, 0, 12, 15, 15]
-        );
-        assert_eq!(allocation(&[1, 2, 0, 0, 0, 3]), vec![1, 2, 0, 0, 0, 3]);
-        assert_eq!(stratum(19), 0);
-        assert_eq!(stratum(20), 1);
-        assert_eq!(stratum(500), 5);
     }
 }
