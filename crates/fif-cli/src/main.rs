@@ -100,7 +100,7 @@ fn main() -> ExitCode {
         Command::Threshold(a) => threshold::run(a, ctx),
         Command::GpParams(a) => gp_params::run(a),
         Command::FitGp(a) => fit_gp::run(a),
-        Command::Render(a) => render::run(a),
+        Command::Render(a) => render::run(a, ctx),
         Command::Demo(a) => demo::run(a, ctx),
     };
     match result {

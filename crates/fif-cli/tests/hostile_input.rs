@@ -749,6 +749,61 @@ fn regression_hangs_without_bounds() {
     );
 }
 
+/// Issue 29, cause 3: `fif render`'s image is sized by the camera file: a 65535 x 65535 camera
+/// (4.3 G pixels, about 51 GB as rendered and written) is refused by the memory budget before a
+/// ray is cast or the output folder is made, and within the budget the same scene renders.
+#[test]
+fn regression_render_images_are_budgeted() {
+    let d = dir("render-budget");
+    let p = poses(&d);
+    let big = d.file(
+        "big.json",
+        r#"{"fx":20000,"fy":20000,"cx":32767,"cy":32767,"width":65535,"height":65535}"#,
+    );
+    let v = d.path("v");
+    refused(
+        &[
+            "--memory-budget",
+            "1G",
+            "render",
+            "--poses",
+            s(&p),
+            "--camera",
+            s(&big),
+            "--out",
+            s(&v),
+        ],
+        &["65535x65535 image", "memory budget"],
+    );
+    assert!(!v.exists());
+    let small = d.file(
+        "small.json",
+        r#"{"fx":20,"fy":20,"cx":20,"cy":15,"width":40,"height":30}"#,
+    );
+    // 40 x 30 pixels: 14,400 bytes, refused at 14,399 and rendered at 14,400.
+    let at = |budget: &str| {
+        vec![
+            "--memory-budget".to_string(),
+            budget.to_string(),
+            "render".into(),
+            "--poses".into(),
+            s(&p).to_string(),
+            "--camera".into(),
+            s(&small).to_string(),
+            "--out".into(),
+            s(&v).to_string(),
+        ]
+    };
+    let args = at("14399");
+    refused(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        &["40x30 image"],
+    );
+    let args = at("14400");
+    succeeds(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(v.join("000000.png").exists());
+}
+
 #[test]
 fn regression_simulate_accepted_min_greater_than_max() {
     let d = dir("minmax");

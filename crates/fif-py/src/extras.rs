@@ -13,7 +13,7 @@ use crate::maps::Camera;
 /// `eps_FIM` of Sec. V-B: the mean `metric` at the identity pose over `sets` random sets of `m`
 /// landmarks in the field of view at depths `[d_min, d_max]` (seeded).
 #[pyfunction]
-#[pyo3(signature = (model, metric="det", m=10, d_min=1.0, d_max=3.0, sets=50, seed=0, camera=None))]
+#[pyo3(signature = (model, metric="det", m=10, d_min=1.0, d_max=3.0, sets=50, seed=0, camera=None, memory_budget=None))]
 pub fn threshold(
     model: &str,
     metric: &str,
@@ -23,6 +23,7 @@ pub fn threshold(
     sets: usize,
     seed: u64,
     camera: Option<Camera>,
+    memory_budget: Option<usize>,
 ) -> PyResult<f64> {
     let spec: ModelSpec = model.parse().map_err(to_py)?;
     let metric: Metric = metric.parse().map_err(to_py)?;
@@ -36,6 +37,15 @@ pub fn threshold(
             "need 0 < d_min <= d_max <= 1e6 (got {d_min}, {d_max})"
         )));
     }
+    // The sets are held together (`sets x m` landmarks of 24 bytes): refused before they are
+    // drawn when they exceed the budget (`fif threshold`'s default, half of physical memory).
+    fif_core::limits::check_bytes(
+        &format!("sets {sets} x m {m} landmarks"),
+        sets.saturating_mul(m),
+        24,
+        Some(memory_budget.unwrap_or_else(crate::budget::default_budget)),
+    )
+    .map_err(to_py)?;
     let camera = camera.map_or_else(PinholeCamera::default, |c| c.inner);
     let s = fif_sim::threshold_landmark_sets(m, d_min, d_max, camera.half_hfov(), sets, seed);
     let est = match spec.visibility(Some(&camera), None).map_err(to_py)? {

@@ -4,6 +4,7 @@
 
 mod args;
 mod batch;
+mod budget;
 mod errors;
 mod extras;
 mod field;

@@ -113,3 +113,31 @@ def test_a_batch_too_large_for_memory_raises_memory_error_not_an_abort(tmp_path)
                        timeout=120)
     assert r.returncode == 0, f"exit {r.returncode}: {r.stdout} {r.stderr[-2000:]}"
     assert "MemoryError:" in r.stdout and "batch's results" in r.stdout, r.stdout
+
+
+_THRESHOLD_SCRIPT = r"""
+import fif
+try:
+    # 1e6 sets of 1e5 landmarks: 2.4 TB, beyond any default budget (half of physical memory).
+    fif.threshold("quad:0.5", m=100_000, sets=1_000_000)
+except ValueError as e:
+    print("ValueError:", e)
+"""
+
+
+def test_threshold_sets_beyond_the_memory_budget_are_refused_before_they_are_drawn():
+    import subprocess
+    import sys
+
+    # In a child: without the check the sets are drawn until the machine refuses (an abort).
+    r = subprocess.run([sys.executable, "-c", _THRESHOLD_SCRIPT], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 0, f"exit {r.returncode}: {r.stdout} {r.stderr[-2000:]}"
+    assert "ValueError:" in r.stdout and "sets 1000000 x m 100000" in r.stdout, r.stdout
+    assert "memory budget" in r.stdout, r.stdout
+    # An explicit budget, as Field.build's: 50 x 10 landmarks are 12,000 bytes.
+    with pytest.raises(ValueError, match="memory budget"):
+        fif.threshold("quad:0.5", m=10, sets=50, memory_budget=11_999)
+    assert float(fif.threshold("quad:0.5", m=10, sets=50, memory_budget=12_000)) == float(
+        fif.threshold("quad:0.5", m=10, sets=50)
+    )

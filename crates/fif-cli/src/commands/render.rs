@@ -11,6 +11,10 @@ use crate::util::{CliResult, load_camera, progress, shown};
 /// Largest supersampling factor (n x n samples per pixel).
 pub const MAX_SUPERSAMPLE: u64 = 8;
 
+/// Bytes a rendered pixel holds at once: RGB8 and f32 depth, then the 16-bit depth image and
+/// the PNG encoders' buffers while the view is written.
+pub const RENDER_BYTES_PER_PIXEL: usize = 12;
+
 /// `fif render` arguments.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -35,14 +39,23 @@ pub struct RenderArgs {
 }
 
 /// Runs `fif render`.
-pub fn run(a: RenderArgs) -> CliResult<()> {
+pub fn run(a: RenderArgs, ctx: super::Ctx) -> CliResult<()> {
     let scene = match a.scene.as_str() {
         "warehouse" => fif_scene::Scene::warehouse(a.seed),
         "room" => fif_scene::Scene::room(a.seed),
         other => return Err(format!("--scene {other}: expected warehouse or room")),
     };
     let camera = load_camera(a.camera.as_deref())?;
-    fif_render::image_size(&camera).map_err(|e| e.to_string())?;
+    let (w, h) = fif_render::image_size(&camera).map_err(|e| e.to_string())?;
+    // One view at a time: RGB (3 bytes a pixel) and depth (4) as rendered, and the 16-bit depth
+    // image and the encoders' rows while it is written: refused before the first ray is cast.
+    fif_core::limits::check_bytes(
+        &format!("a {w}x{h} image (camera width x height)"),
+        (w as usize).saturating_mul(h as usize),
+        RENDER_BYTES_PER_PIXEL,
+        Some(ctx.budget),
+    )
+    .map_err(|e| e.to_string())?;
     let poses = fif_sim::read_poses(&a.poses).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", shown(&a.out)))?;
     let options = fif_render::RenderOptions {

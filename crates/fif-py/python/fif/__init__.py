@@ -406,11 +406,17 @@ class Threshold:
         return f"Threshold({self.value!r}, metric={self.metric!r}, model={self.model!r})"
 
 
-def threshold(model, metric="logdet", m=10, d_min=1.0, d_max=3.0, sets=50, seed=0, camera=None):
+def threshold(model, metric="logdet", m=10, d_min=1.0, d_max=3.0, sets=50, seed=0, camera=None,
+              memory_budget=None):
     """The information threshold ``eps_FIM`` of Sec. V-B (as ``fif threshold``): a
-    :class:`Threshold` of ``metric``, whose default is ``metric()``'s (``"logdet"``)."""
+    :class:`Threshold` of ``metric``, whose default is ``metric()``'s (``"logdet"``).
+
+    The ``sets`` x ``m`` landmarks are held together (24 bytes each): a ``ValueError`` naming the
+    sizes is raised before any is drawn when they exceed ``memory_budget`` bytes (default: half of
+    physical memory, as ``fif threshold``)."""
     value = _fif.threshold(
-        str(model), metric, int(m), float(d_min), float(d_max), int(sets), int(seed), camera
+        str(model), metric, int(m), float(d_min), float(d_max), int(sets), int(seed), camera,
+        memory_budget,
     )
     return Threshold(value, metric, model)
 

@@ -157,6 +157,7 @@ class Threshold:
 def threshold(
     model: Union[str, Model], metric: Metric = "logdet", m: int = 10, d_min: float = 1.0,
     d_max: float = 3.0, sets: int = 50, seed: int = 0, camera: Optional[Camera] = None,
+    memory_budget: Optional[int] = None,
 ) -> Threshold: ...
 def fit_gp(
     samples: int, hfov_deg: float = 45.0, landmarks: int = 1000, seed: int = 0, k_s: float = 15.0
