@@ -29,7 +29,16 @@ check() { # PHASE TABLES... -- RUNS...
   while [ "$1" != -- ]; do tables+=("$1"); shift; done
   shift
   runs=("$@")
-  for i in 1 2 3; do tools/shards.sh --quick run "$phase" "$i" 3 "$work/$phase-$i"; done
+  for i in 1 2 3; do
+    tools/shards.sh --quick run "$phase" "$i" 3 "$work/$phase-$i"
+    # Each shard records its wall time per stage (tools/stage_times.py reads it).
+    for s in $(tools/shards.sh phases | sed -n "s/^$phase ([a-z]*): //p"); do
+      grep -q "^$s	$i/3	[0-9]" "$work/$phase-$i/shard-times.tsv" || {
+        echo "ci_shards_check: $work/$phase-$i/shard-times.tsv has no time for $s"
+        exit 1
+      }
+    done
+  done
   tools/shards.sh --quick merge "$phase" "$work/$phase-1" "$work/$phase-2" "$work/$phase-3"
   "$py" - "$work/whole" "$res" "${tables[@]}" -- "${runs[@]}" <<'PY'
 import csv, json, re, sys

@@ -10,7 +10,9 @@
 #   tools/shards.sh [--quick] run PHASE I N DIR      shard I of N of a shardable phase's cases; DIR
 #                                                    (its own output root) then holds DIR/state/<stage>/:
 #                                                    the checksummed per-case markers, with the commit
-#                                                    and revision that computed them (upload or commit it)
+#                                                    and revision that computed them, and DIR/shard-times.tsv:
+#                                                    each stage's wall time, machine and COLMAP model
+#                                                    (upload or commit both)
 #   tools/shards.sh [--quick] merge PHASE DIR...     the stages' tables and figures from the shards'
 #                                                    markers (each stage's `--merge`): refused, with
 #                                                    nothing written, unless every case is in exactly one
@@ -84,6 +86,25 @@ link_results() {
   for f in "$@"; do mkdir -p "$dst/$f"; done
 }
 
+# A shard's wall times (DIR/shard-times.tsv, committed with its state).
+times=shard-times.tsv
+# The machine, told apart by its clock (hosts of one kind differ).
+host_line() {
+  local model mhz
+  model=$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | sed 's/.*: //' || true)
+  mhz=$(grep -m1 'cpu MHz' /proc/cpuinfo 2>/dev/null | sed 's/.*: //' || true)
+  echo "${model:-unknown} ${mhz:+at ${mhz%.*} MHz}, $(nproc) CPUs"
+}
+# The first 12 hex digits of the sha256 of each condition's COLMAP model points (or '-').
+model_fingerprint() {
+  local f out=()
+  for f in "$root"/cache/warehouse-map/*/sparse/points3D.bin; do
+    [ -e "$f" ] || continue
+    out+=("$(basename "$(dirname "$(dirname "$f")")")=$(sha256sum "$f" | cut -c1-12)")
+  done
+  if [ ${#out[@]} -eq 0 ]; then echo -; else (IFS=' '; echo "${out[*]}"); fi
+}
+
 need_phase() { stages_of "$1" >/dev/null; }
 need_shardable() {
   need_phase "$1"
@@ -123,10 +144,17 @@ case "$cmd" in
     read -ra folders <<< "$(run_folders_of "$phase")"
     link_results "$dir/results" "${folders[@]}"
     ln -sfn "$repo/$root/cache" "$dir/cache"
+    host=$(host_line)
     for s in $(stages_of "$phase"); do
       start=$(date +%s)
       "$bin/$(binary_of "$s")" "${quick[@]}" --shard "$i/$n" --workers "$(workers_of "$s")" --out "$dir"
-      echo "shard $i/$n of $s: $(( $(date +%s) - start )) s"
+      secs=$(( $(date +%s) - start ))
+      echo "shard $i/$n of $s: $secs s"
+      # The shard's wall time per stage, with its machine and the COLMAP model it read (the
+      # model is rebuilt per sitting and is not committed): what tools/stage_times.py reads.
+      [ -e "$dir/$times" ] || printf 'stage\tshard\tseconds\tstarted_utc\tcommit\thost\tmodel\n' > "$dir/$times"
+      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$s" "$i/$n" "$secs" "$(date -u -d "@$start" +%Y-%m-%dT%H:%M:%SZ)" \
+        "$(git rev-parse --short HEAD)" "$host" "$(model_fingerprint)" >> "$dir/$times"
     done
     # Only the shard's own files travel: the links are this machine's.
     find "$dir" -type l -delete
