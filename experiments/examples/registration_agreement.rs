@@ -14,7 +14,8 @@
 //! stratum drawn from the others; each stratum weighted by its share of the cell's views). If
 //! any cell's agreement is below 90 %, COLMAP's pipeline becomes plan_eval's primary matcher and
 //! the localization is recomputed with it; otherwise the committed matcher stays. Intervals: the
-//! stratified percentile bootstrap (resampling within strata, 2,000 resamples, seed 0). To check
+//! stratified percentile bootstrap (resampling within strata, 2,000 resamples, each cell's
+//! generator seeded with the cell's place in the report's order, 0 for the first). To check
 //! that the committed outcomes are what today's code gives, every 4th sampled view is also
 //! registered again with the committed matcher.
 //!
@@ -86,10 +87,24 @@ struct View {
     recheck: Option<(u64, bool)>,
     colmap_inliers: u64,
     colmap_failure: bool,
+    /// NaN where COLMAP gave no pose (written as JSON `null`).
+    #[serde(deserialize_with = "nan_if_null")]
     colmap_position_error_m: f64,
+    #[serde(deserialize_with = "nan_if_null")]
     colmap_rotation_error_deg: f64,
     colmap_seconds: f64,
     recheck_seconds: Option<f64>,
+}
+
+/// A commit's first 7 hex digits, with its `-dirty` mark kept (uncommitted changes when it ran).
+fn short_commit(c: &str) -> String {
+    let (rev, dirty) = c.strip_suffix("-dirty").map_or((c, ""), |r| (r, "-dirty"));
+    format!("{}{dirty}", &rev[..rev.len().min(7)])
+}
+
+/// A number that JSON holds as `null` when it was NaN (serde_json writes NaN so).
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// One cell's agreement and failure rates (percent, post-stratified).
@@ -381,7 +396,7 @@ fn report() {
         let file: SampleFile = serde_json::from_str(&text).unwrap();
         sampled_by.push(format!(
             "{c} at {} on {} (pycolmap {}, {:.0} s)",
-            &file.commit[..file.commit.len().min(7)],
+            short_commit(&file.commit),
             file.machine,
             file.pycolmap,
             file.seconds
@@ -513,7 +528,8 @@ fn report() {
          per stratum, seeded, a short stratum's shortfall drawn from the others) and \
          post-stratified to the cell's committed distribution. A view agrees when both matchers \
          give the same failure outcome (not registered at plan_eval's floors, or beyond \
-         0.5 m / 10 deg). Interval: stratified bootstrap, {RESAMPLES} resamples.\n\n\
+         0.5 m / 10 deg). Interval: stratified bootstrap, {RESAMPLES} resamples, each cell seeded with its row's \
+         place in this table (0 for the first).\n\n\
          **Verdict.** {verdict}\n\n\
          | condition | map | views | sampled | agreement % [95 %] | failures, committed % | failures, COLMAP % | only committed fails | only COLMAP fails | committed outcome reproduced |\n\
          |---|---|---|---|---|---|---|---|---|---|\n{md_rows}\n\
