@@ -8,6 +8,7 @@ pub mod highlights;
 mod ompl;
 mod planning;
 pub mod predictive;
+mod registration;
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -20,8 +21,8 @@ use crate::harness::provenance::RunRecord;
 pub type Section = fn(&Path) -> Result<String, String>;
 
 /// The page's sections, in order: the simulation highlights, one per experiment module (its
-/// `claims`), the GP fit, the planning experiments, the RRT* budget study and the OMPL
-/// cross-check of our RRT*.
+/// `claims`), the GP fit, the planning experiments, the registration agreement, the RRT* budget
+/// study, the predictive validity and the OMPL cross-check of our RRT*.
 pub const SECTIONS: &[Section] = &[
     highlights::section,
     crate::accuracy::claims::section,
@@ -34,6 +35,7 @@ pub const SECTIONS: &[Section] = &[
     crate::visibility_models::claims::section,
     crate::incremental::claims::section,
     planning::section,
+    registration::section,
     budget::section,
     predictive::section,
     ompl::section,
