@@ -19,6 +19,9 @@ It checks:
 4. The views the registration cache saves: the planned views (each run's pose file at
    plan_eval's strides) that repeat an earlier one of the same condition and landmark set to the
    bit, against the README's sentence.
+5. The README's sentences on the registration agreement (issue 24 item 4): each condition's
+   range of per-map agreement, the one-sided disagreements, the rechecks and the cost per view,
+   against `results/registration/agreement.csv` and the per-condition samples.
 
 The rules are the plan's (`experiments/config/planning_analysis.toml`): a problem is (setting,
 landmark set, seed), resampled within its stratum (setting and set; the random trajectory pairs of
@@ -236,12 +239,51 @@ def check_repeats():
     return [] if sentence in readme else [f"README lacks '{sentence}'"]
 
 
+def check_agreement():
+    """The README's sentences on the registration agreement (issue 24 item 4) against its
+    committed report (`results/registration/agreement.csv`, per cell) and samples (the mean
+    seconds per view of each condition's `agreement/<condition>.json`)."""
+    import json
+
+    folder = RESULTS / "registration"
+    with open(folder / "agreement.csv", newline="") as fh:
+        cells = list(csv.DictReader(fh))
+    by = {c: [r for r in cells if r["condition"] == c] for c in ("paper-like", "dense")}
+    rng = {c: (min(float(r["agreement_pct"]) for r in v), max(float(r["agreement_pct"]) for r in v))
+           for c, v in by.items()}
+    tot = lambda c, k: sum(int(r[k]) for r in by[c])  # noqa: E731
+    cost = {}
+    for c in by:
+        views = json.loads((folder / "agreement" / f"{c}.json").read_text())["views"]
+        rechecked = [v["recheck_seconds"] for v in views if v["recheck_seconds"] is not None]
+        cost[c] = (sum(rechecked) / len(rechecked), sum(v["colmap_seconds"] for v in views) / len(views))
+    rule_held = all(float(r["agreement_pct"]) >= 90.0 for r in cells)
+    sentences = [
+        f"the failure outcome agrees on {rng['paper-like'][0]:.1f}-{rng['paper-like'][1]:.1f} % of a "
+        f"map's views paper-like and {rng['dense'][0]:.1f}-{rng['dense'][1]:.1f} % dense, every map "
+        "above the rule's 90 %, so `tracks` stays the protocol's matcher" if rule_held else
+        "(the rule failed: the README must say so)",
+        f"it alone fails {tot('paper-like', 'only_colmap_fails')} sampled views paper-like and "
+        f"{tot('dense', 'only_colmap_fails')} dense; `tracks` alone "
+        f"{tot('paper-like', 'only_committed_fails')} and {tot('dense', 'only_committed_fails')}",
+        f"{tot('paper-like', 'committed_reproduced') + tot('dense', 'committed_reproduced')} of "
+        f"{tot('paper-like', 'rechecked') + tot('dense', 'rechecked')} rechecked views reproduce",
+        f"a view costs {cost['paper-like'][0]:.2f} / {cost['dense'][0]:.2f} s with `tracks` and "
+        f"{cost['paper-like'][1]:.2f} / {cost['dense'][1]:.2f} s with COLMAP's pipeline",
+    ]
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    print(f"registration agreement: {len(cells)} cells, paper-like {rng['paper-like'][0]:.1f}-"
+          f"{rng['paper-like'][1]:.1f} %, dense {rng['dense'][0]:.1f}-{rng['dense'][1]:.1f} %")
+    return [f"README lacks '{t}'" for t in sentences if t not in readme]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--resamples", type=int, default=4000)
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
-    bad = check_landmarks() + check_claims(a.resamples, a.seed) + check_cells() + check_repeats()
+    bad = (check_landmarks() + check_claims(a.resamples, a.seed) + check_cells() + check_repeats()
+           + check_agreement())
     if bad:
         print(f"{len(bad)} disagreements:\n  " + "\n  ".join(bad))
         sys.exit(1)
