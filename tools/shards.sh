@@ -145,21 +145,38 @@ case "$cmd" in
     link_results "$dir/results" "${folders[@]}"
     ln -sfn "$repo/$root/cache" "$dir/cache"
     host=$(host_line)
+    commit=$(git rev-parse --short HEAD)
+    # The shard's wall time per stage, with its machine and the COLMAP model it read (the model
+    # is rebuilt per sitting and is not committed): what tools/stage_times.py reads. A stage
+    # stopped by a failure or by TERM / INT (the end of a sitting) records its time too and
+    # leaves its finished cases' markers: run the same command again (any sitting, the same
+    # code) and it resumes them, its time then the sum of its parts.
+    record() { # STAGE STATUS
+      [ -e "$dir/$times" ] || printf 'stage\tshard\tseconds\tstarted_utc\tcommit\thost\tmodel\tstatus\n' > "$dir/$times"
+      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$i/$n" "$(( $(date +%s) - start ))" \
+        "$(date -u -d "@$start" +%Y-%m-%dT%H:%M:%SZ)" "$commit" "$host" "$(model_fingerprint)" "$2" >> "$dir/$times"
+    }
+    # Only the shard's own files travel: the links are this machine's.
+    tidy() {
+      find "$dir" -type l -delete
+      find "$dir" -depth -type d -empty -delete
+      mkdir -p "$dir/state"
+    }
     for s in $(stages_of "$phase"); do
       start=$(date +%s)
-      "$bin/$(binary_of "$s")" "${quick[@]}" --shard "$i/$n" --workers "$(workers_of "$s")" --out "$dir"
-      secs=$(( $(date +%s) - start ))
-      echo "shard $i/$n of $s: $secs s"
-      # The shard's wall time per stage, with its machine and the COLMAP model it read (the
-      # model is rebuilt per sitting and is not committed): what tools/stage_times.py reads.
-      [ -e "$dir/$times" ] || printf 'stage\tshard\tseconds\tstarted_utc\tcommit\thost\tmodel\n' > "$dir/$times"
-      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$s" "$i/$n" "$secs" "$(date -u -d "@$start" +%Y-%m-%dT%H:%M:%SZ)" \
-        "$(git rev-parse --short HEAD)" "$host" "$(model_fingerprint)" >> "$dir/$times"
+      rc=0
+      trap 'record "$s" "stopped (signal)"; tidy; exit 143' TERM INT
+      "$bin/$(binary_of "$s")" "${quick[@]}" --shard "$i/$n" --workers "$(workers_of "$s")" --out "$dir" || rc=$?
+      trap - TERM INT
+      if [ "$rc" -ne 0 ]; then
+        record "$s" "stopped (exit $rc)"
+        tidy
+        exit "$rc"
+      fi
+      record "$s" "done"
+      echo "shard $i/$n of $s: $(( $(date +%s) - start )) s"
     done
-    # Only the shard's own files travel: the links are this machine's.
-    find "$dir" -type l -delete
-    find "$dir" -depth -type d -empty -delete
-    mkdir -p "$dir/state"
+    tidy
     ;;
   merge)
     [ $# -ge 2 ] || { echo "usage: tools/shards.sh [--quick] merge PHASE DIR..." >&2; exit 2; }

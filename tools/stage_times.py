@@ -5,7 +5,8 @@ Reads only committed files (the standard library, no build):
 - each harness stage's `run.json` (its wall `duration_s`, the machine, the commits of its cases,
   adopted and stale counts) and `cases.csv` (every case's seconds, in case order);
 - each shard folder's `shard-times.tsv` (`tools/shards.sh run` writes it: a stage's wall time in
-  that shard, its machine and the COLMAP model it read).
+  that shard, its machine and the COLMAP model it read; a shard stopped at the end of a sitting
+  and resumed in another has a row per part, and its time is their sum).
 
 A stage that ran whole has its run's wall time. A sharded stage (its `run.json` is a merge) has
 the sum of its shards' wall times: the stage run on one machine, shard after shard. For N shards
@@ -126,7 +127,11 @@ def table():
             mine = shards.get(s, [])
             if d.get("merged_from") and mine:
                 wall = sum(float(r["seconds"]) for r in mine)
-                how = f"{len(mine)} shards in turn ({', '.join(r['folder'] for r in mine)})"
+                folders = sorted({r["folder"] for r in mine})
+                stopped = sorted({r["folder"] for r in mine if r.get("status", "done") != "done"})
+                how = f"{len(folders)} shards in turn ({', '.join(folders)})"
+                if stopped:
+                    how += f"; stopped and resumed: {', '.join(stopped)}"
                 hosts = sorted({r["host"] for r in mine})
                 models = sorted({r["model"] for r in mine if r["model"] != "-"})
                 merge = float(d.get("duration_s") or 0.0)
