@@ -11,9 +11,8 @@ pub const AGREEMENT_MD: &str = "registration/agreement.md";
 
 /// The per-map agreement of the committed matcher with COLMAP's pipeline, and the rule's verdict.
 pub fn section(dir: &Path) -> Result<String, String> {
-    let mut s = String::from(
-        "## Does the matcher's error depend on the map? (ours, issue 24 item 4)\n\n",
-    );
+    let mut s =
+        String::from("## Does the matcher's error depend on the map? (ours, issue 24 item 4)\n\n");
     match std::fs::read_to_string(dir.join(AGREEMENT_MD)) {
         // The report's own title gives way to the section's.
         Ok(text) => {
@@ -38,7 +37,8 @@ mod tests {
 
     #[test]
     fn the_report_is_shown_under_the_sections_title_and_its_absence_is_not_run() {
-        let dir = std::env::temp_dir().join(format!("fif-page-registration-{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("fif-page-registration-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let missing = section(&dir).unwrap();
         assert!(missing.contains("_Not run"), "{missing}");
